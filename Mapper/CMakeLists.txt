@@ -1,0 +1,14 @@
+set(classes
+  vtkSlitLightVolumeMapper
+  vtkSlitLightHeadPhantom)
+set(private_headers
+  SlitLightKernel.h
+  SlitLightVolumePrep.h
+  SlitLightGeometry.h
+  SlitLightTables.h)
+
+vtk_module_add_module(SlitLight::vtkSlitLight
+  CLASSES ${classes}
+  SOURCES SlitLightGeometry.cxx SlitLightTables.cxx
+  PRIVATE_HEADERS ${private_headers})
+vtk_module_link(SlitLight::vtkSlitLight PRIVATE glm::glm)

@@ -1,0 +1,155 @@
+#include "SlitLightGeometry.h"
+
+#include "vtkCamera.h"
+#include "vtkLight.h"
+#include "vtkMath.h"
+#include "vtkMatrix4x4.h"
+#include "vtkNew.h"
+
+#include <algorithm>
+#include <cmath>
+
+namespace slitlight
+{
+namespace
+{
+glm::dvec3 Unproject(vtkMatrix4x4* ndcToWorld, double x, double y, double z)
+{
+  double in[4] = { x, y, z, 1.0 }, out[4];
+  ndcToWorld->MultiplyPoint(in, out);
+  return glm::dvec3(out[0], out[1], out[2]) / out[3];
+}
+
+glm::dvec3 Linear(const double m[16], const glm::dvec3& v)
+{
+  return glm::dvec3(m[0] * v.x + m[1] * v.y + m[2] * v.z, m[4] * v.x + m[5] * v.y + m[6] * v.z,
+    m[8] * v.x + m[9] * v.y + m[10] * v.z);
+}
+
+glm::dvec3 Affine(const double m[16], const glm::dvec3& p)
+{
+  return Linear(m, p) + glm::dvec3(m[3], m[7], m[11]);
+}
+
+bool Small(double component, const glm::dvec3& v)
+{
+  return std::abs(component) <= 1e-7 * glm::length(v);
+}
+}
+
+ImageFrame CameraFrame(vtkCamera* cam, int width, int height)
+{
+  ImageFrame f;
+  f.width = width;
+  f.height = height;
+  const double aspect = static_cast<double>(width) / height;
+  vtkNew<vtkMatrix4x4> ndcToWorld;
+  ndcToWorld->DeepCopy(cam->GetCompositeProjectionTransformMatrix(aspect, -1.0, 1.0));
+  ndcToWorld->Invert();
+  const double x0 = 1.0 / width - 1.0, y0 = 1.0 / height - 1.0;
+  f.corner = Unproject(ndcToWorld, x0, y0, -1.0);
+  const glm::dvec3 r = Unproject(ndcToWorld, x0 + 2.0 / width, y0, -1.0) - f.corner;
+  const glm::dvec3 u = Unproject(ndcToWorld, x0, y0 + 2.0 / height, -1.0) - f.corner;
+  const glm::dvec3 d = Unproject(ndcToWorld, x0, y0, 1.0) - f.corner;
+  f.du = glm::length(r);
+  f.dv = glm::length(u);
+  f.right = r / f.du;
+  f.up = u / f.dv;
+  f.dop = glm::normalize(d);
+  return f;
+}
+
+bool PlaneView(const ImageFrame& f, const double indexToWorld[16], const int dims[3],
+  double sampleDistance, View& view)
+{
+  vtkNew<vtkMatrix4x4> w2i;
+  w2i->DeepCopy(indexToWorld);
+  w2i->Invert();
+  const double* m = &w2i->Element[0][0];
+
+  view.width = f.width;
+  view.height = f.height;
+  view.origin = Affine(m, f.corner);
+  view.colStep = Linear(m, f.right * f.du);
+  view.rowStep = Linear(m, f.up * f.dv);
+  view.depthStep = Linear(m, f.dop);
+  view.du = f.du;
+  view.dt = sampleDistance;
+
+  // Depth range of the volume's corners along the direction of projection.
+  double tMin = VTK_DOUBLE_MAX, tMax = -VTK_DOUBLE_MAX;
+  for (int c = 0; c < 8; ++c)
+  {
+    const glm::dvec3 idx((c & 1) ? dims[0] - 1 : 0, (c & 2) ? dims[1] - 1 : 0, (c & 4) ? dims[2] - 1 : 0);
+    const double t = glm::dot(Affine(indexToWorld, idx) - f.corner, f.dop);
+    tMin = std::min(tMin, t);
+    tMax = std::max(tMax, t);
+  }
+  view.tMin = tMin;
+  view.tMax = tMax;
+
+  // Index gradient -> world gradient is the transpose of world -> index;
+  // then onto (right, dop, up).
+  const glm::dvec3 gx = Linear(m, glm::dvec3(1, 0, 0)), gy = Linear(m, glm::dvec3(0, 1, 0)),
+                   gz = Linear(m, glm::dvec3(0, 0, 1));
+  // Row r of (world -> index) is the index-gradient weights of world axis r.
+  glm::dmat3 toWorld; // columns: world gradient of a unit index gradient along x, y, z
+  toWorld[0] = glm::dvec3(gx.x, gy.x, gz.x);
+  toWorld[1] = glm::dvec3(gx.y, gy.y, gz.y);
+  toWorld[2] = glm::dvec3(gx.z, gy.z, gz.z);
+  glm::dmat3 basisT; // rows: right, dop, up
+  basisT[0] = glm::dvec3(f.right.x, f.dop.x, f.up.x);
+  basisT[1] = glm::dvec3(f.right.y, f.dop.y, f.up.y);
+  basisT[2] = glm::dvec3(f.right.z, f.dop.z, f.up.z);
+  view.gradientToView = basisT * toWorld;
+
+  const bool planar = Small(view.colStep.z, view.colStep) && Small(view.depthStep.z, view.depthStep) &&
+    Small(view.rowStep.x, view.rowStep) && Small(view.rowStep.y, view.rowStep);
+  if (planar)
+  {
+    view.colStep.z = view.depthStep.z = 0.0;
+    view.rowStep.x = view.rowStep.y = 0.0;
+  }
+  return planar;
+}
+
+Light PlaneLight(const ImageFrame& f, vtkLight* vtkL, bool& offPlane)
+{
+  Light l;
+  offPlane = false;
+  double pos[3], focal[3], rgb[3];
+  vtkL->GetTransformedPosition(pos);
+  vtkL->GetTransformedFocalPoint(focal);
+  vtkL->GetDiffuseColor(rgb);
+  const double intensity = vtkL->GetIntensity();
+  l.color = glm::vec3(glm::dvec3(rgb[0], rgb[1], rgb[2]) * intensity);
+  const glm::dvec3 p(pos[0], pos[1], pos[2]);
+  if (vtkL->GetPositional())
+  {
+    l.positional = true;
+    l.position = glm::dvec2(glm::dot(p - f.corner, f.right), glm::dot(p - f.corner, f.dop));
+    return l;
+  }
+  const glm::dvec3 travel = glm::dvec3(focal[0], focal[1], focal[2]) - p;
+  glm::dvec2 inPlane(glm::dot(travel, f.right), glm::dot(travel, f.dop));
+  const double len = glm::length(inPlane), full = glm::length(travel);
+  if (!(len > 0.0))
+  {
+    offPlane = true;
+    l.direction = glm::dvec2(0.0, 1.0); // straight down the slit: treated as a headlight
+    return l;
+  }
+  offPlane = len < full * std::cos(vtkMath::RadiansFromDegrees(1.0));
+  l.direction = inPlane / len;
+  return l;
+}
+
+Light Headlight()
+{
+  Light l;
+  l.positional = false;
+  l.direction = glm::dvec2(0.0, 1.0);
+  l.color = glm::vec3(1.0f);
+  return l;
+}
+}

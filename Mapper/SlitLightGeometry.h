@@ -1,0 +1,44 @@
+// SlitLightGeometry.h: VTK camera and volume placement -> the kernel's slice
+// planes. Pixel (i, j) is the world point that VTK's camera maps to the centre
+// of that pixel; each image row is one plane spanned by the row direction and
+// the direction of projection.
+#ifndef SlitLightGeometry_h
+#define SlitLightGeometry_h
+
+#include "SlitLightKernel.h"
+
+class vtkCamera;
+class vtkLight;
+
+namespace slitlight
+{
+/// The camera's image frame in world coordinates.
+struct ImageFrame
+{
+  int width = 0, height = 0;
+  glm::dvec3 corner{ 0.0 }; // pixel (0, 0) centre on the near plane
+  glm::dvec3 right{ 1, 0, 0 }, up{ 0, 0, 1 }, dop{ 0, 1, 0 }; // unit vectors
+  double du = 1.0, dv = 1.0; // world size of a pixel
+};
+
+/// The frame of a parallel-projection camera for an image of width x height.
+ImageFrame CameraFrame(vtkCamera* parallelCamera, int width, int height);
+
+/**
+ * Kernel view for a volume whose index -> world map is indexToWorld
+ * (row-major 4x4). Returns false when the slice planes are not index planes
+ * z = const (the volume must be resliced first).
+ */
+bool PlaneView(const ImageFrame& frame, const double indexToWorld[16], const int dims[3],
+  double sampleDistance, View& view);
+
+/// Plane coordinates of a VTK light (already following the camera).
+/// offPlane is set when a directional light leaves the slice planes by more
+/// than a degree (it is then projected onto them).
+Light PlaneLight(const ImageFrame& frame, vtkLight* light, bool& offPlane);
+
+/// A directional headlight of intensity 1 along the direction of projection.
+Light Headlight();
+}
+
+#endif

@@ -1,0 +1,63 @@
+#include "SlitLightTables.h"
+
+#include "vtkColorTransferFunction.h"
+#include "vtkPiecewiseFunction.h"
+#include "vtkVolumeProperty.h"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+
+namespace slitlight
+{
+void BuildTables(vtkVolumeProperty* property, vtkPiecewiseFunction* scattering, double lo,
+  double hi, int tableSize, double step, Tables& tab)
+{
+  const int n = std::max(tableSize, 2);
+  tab.size = n;
+  tab.viewAlpha.assign(n, 0.0f);
+  tab.extinction.assign(n, 0.0f);
+  tab.scattering.assign(3 * n, 0.0f);
+  tab.reflectance.assign(3 * n, 0.0f);
+
+  vtkPiecewiseFunction* opacity = property->GetScalarOpacity(0);
+  const bool grey = property->GetColorChannels(0) == 1;
+  vtkPiecewiseFunction* greyTF = grey ? property->GetGrayTransferFunction(0) : nullptr;
+  vtkColorTransferFunction* rgbTF = grey ? nullptr : property->GetRGBTransferFunction(0);
+  double unit = property->GetScalarOpacityUnitDistance(0);
+  if (!(unit > 0.0))
+  {
+    unit = 1.0;
+  }
+  const double exponent = step / unit;
+
+  for (int i = 0; i < n; ++i)
+  {
+    const double s = lo + (hi - lo) * i / (n - 1.0);
+    double a = opacity->GetValue(s);
+    a = std::isfinite(a) ? std::min(std::max(a, 0.0), 1.0) : 0.0;
+    // VTK's opacity correction: the opacity of a step of length `step`.
+    const double aView = 1.0 - std::pow(1.0 - a, exponent);
+    tab.viewAlpha[i] = static_cast<float>(aView);
+    tab.extinction[i] = a < 1.0 ? static_cast<float>(-std::log1p(-a) / unit)
+                                : std::numeric_limits<float>::infinity();
+    double rgb[3];
+    if (grey)
+    {
+      rgb[0] = rgb[1] = rgb[2] = greyTF->GetValue(s);
+    }
+    else
+    {
+      rgbTF->GetColor(s, rgb);
+    }
+    const double fs = scattering ? std::min(std::max(scattering->GetValue(s), 0.0), 1.0) : 0.0;
+    for (int c = 0; c < 3; ++c)
+    {
+      const double colour = std::isfinite(rgb[c]) ? std::min(std::max(rgb[c], 0.0), 1.0) : 0.0;
+      tab.reflectance[3 * i + c] = static_cast<float>(aView * colour);
+      tab.scattering[3 * i + c] =
+        static_cast<float>(scattering ? fs * exponent : aView * colour);
+    }
+  }
+}
+}

@@ -1,0 +1,64 @@
+// SlitLightVolumePrep.h: section 3.1, preprocessing. Densities of any scalar
+// type are mapped linearly to [0, 1] over a density window, and the gradient
+// used as the surface normal (section 3.2, [11]) is estimated by central
+// differences. No VTK here: the mapper dispatches on the scalar type.
+#ifndef SlitLightVolumePrep_h
+#define SlitLightVolumePrep_h
+
+#include <algorithm>
+#include <cmath>
+#include <cstddef>
+
+namespace slitlight
+{
+
+/// d = (s - lo) / (hi - lo), clamped to [0, 1]. A window of zero width maps
+/// everything to 0; NaN and Inf voxels are treated as the window's minimum
+/// (d = 0), a policy applied everywhere.
+template <typename T>
+void NormalizeDensity(const T* scalars, std::ptrdiff_t count, int stride, double lo, double hi,
+  float* out, std::ptrdiff_t begin, std::ptrdiff_t end)
+{
+  const double width = hi - lo;
+  const double scale = width > 0.0 ? 1.0 / width : 0.0;
+  for (std::ptrdiff_t n = begin; n < end && n < count; ++n)
+  {
+    const double s = static_cast<double>(scalars[n * stride]);
+    double d = std::isfinite(s) ? (s - lo) * scale : 0.0;
+    d = std::min(std::max(d, 0.0), 1.0);
+    out[n] = static_cast<float>(d);
+  }
+}
+
+/// Central differences of the normalized density in index units, slices
+/// [kBegin, kEnd); one-sided at the borders, zero along an axis of one voxel.
+inline void CentralDifferences(
+  const float* d, const int dims[3], float* grad, int kBegin, int kEnd)
+{
+  const std::ptrdiff_t nx = dims[0], ny = dims[1], nz = dims[2];
+  const std::ptrdiff_t stride[3] = { 1, nx, nx * ny };
+  for (std::ptrdiff_t k = kBegin; k < kEnd; ++k)
+  {
+    for (std::ptrdiff_t j = 0; j < ny; ++j)
+    {
+      for (std::ptrdiff_t i = 0; i < nx; ++i)
+      {
+        const std::ptrdiff_t at = i + nx * (j + ny * k);
+        const std::ptrdiff_t idx[3] = { i, j, k };
+        const std::ptrdiff_t n[3] = { nx, ny, nz };
+        for (int a = 0; a < 3; ++a)
+        {
+          const std::ptrdiff_t lo = idx[a] > 0 ? -1 : 0;
+          const std::ptrdiff_t hi = idx[a] < n[a] - 1 ? 1 : 0;
+          const float h = static_cast<float>(hi - lo);
+          grad[3 * at + a] =
+            h > 0.0f ? (d[at + hi * stride[a]] - d[at + lo * stride[a]]) / h : 0.0f;
+        }
+      }
+    }
+  }
+}
+
+} // namespace slitlight
+
+#endif

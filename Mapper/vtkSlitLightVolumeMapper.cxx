@@ -1,0 +1,496 @@
+#include "vtkSlitLightVolumeMapper.h"
+
+#include "SlitLightGeometry.h"
+#include "SlitLightKernel.h"
+#include "SlitLightTables.h"
+#include "SlitLightVolumePrep.h"
+
+#include "vtkCamera.h"
+#include "vtkCommand.h"
+#include "vtkDataArray.h"
+#include "vtkFloatArray.h"
+#include "vtkImageData.h"
+#include "vtkImageReslice.h"
+#include "vtkLight.h"
+#include "vtkLightCollection.h"
+#include "vtkMath.h"
+#include "vtkMatrix4x4.h"
+#include "vtkNew.h"
+#include "vtkObjectFactory.h"
+#include "vtkPiecewiseFunction.h"
+#include "vtkPointData.h"
+#include "vtkRayCastImageDisplayHelper.h"
+#include "vtkRenderWindow.h"
+#include "vtkRenderer.h"
+#include "vtkSMPThreadLocal.h"
+#include "vtkSMPTools.h"
+#include "vtkTimerLog.h"
+#include "vtkUnsignedCharArray.h"
+#include "vtkVolume.h"
+#include "vtkVolumeProperty.h"
+
+#include <array>
+#include <cmath>
+#include <vector>
+
+vtkStandardNewMacro(vtkSlitLightVolumeMapper);
+vtkCxxSetObjectMacro(vtkSlitLightVolumeMapper, ScatteringFunction, vtkPiecewiseFunction);
+
+namespace
+{
+/// A normalized density volume with its gradients and its index -> world map.
+struct Prepared
+{
+  std::vector<float> density, gradient;
+  int dims[3] = { 0, 0, 0 };
+  double indexToWorld[16];
+  vtkMTimeType builtFrom = 0; // the modification time of what it was built from
+};
+
+/// Runs fn(begin, end) over [0, n) with vtkSMPTools, on `threads` threads (0: default).
+template <typename Fn>
+void ParallelFor(int threads, vtkIdType n, vtkIdType grain, Fn&& fn)
+{
+  auto run = [&]() { vtkSMPTools::For(0, n, grain, fn); };
+  if (threads > 0)
+  {
+    vtkSMPTools::LocalScope(vtkSMPTools::Config{ threads }, run);
+  }
+  else
+  {
+    run();
+  }
+}
+
+void ComputeGradients(Prepared& v, int threads)
+{
+  v.gradient.resize(3 * v.density.size());
+  ParallelFor(threads, v.dims[2], 1, [&](vtkIdType b, vtkIdType e) {
+    slitlight::CentralDifferences(v.density.data(), v.dims, v.gradient.data(), static_cast<int>(b),
+      static_cast<int>(e));
+  });
+}
+
+/// Renders image rows in parallel; each thread keeps its scratch arrays.
+struct RowFunctor
+{
+  const slitlight::Renderer* renderer;
+  float* rgba;
+  vtkSMPThreadLocal<slitlight::Scratch> scratch;
+  void Initialize() {}
+  void operator()(vtkIdType b, vtkIdType e)
+  {
+    renderer->RenderRows(static_cast<int>(b), static_cast<int>(e), rgba, scratch.Local());
+  }
+  void Reduce() {}
+};
+}
+
+struct vtkSlitLightVolumeMapper::Internals
+{
+  Prepared source;    // the input, normalized
+  Prepared resliced;  // the input rotated into the camera's frame
+  std::array<double, 9> reslicedOrientation{};
+  std::array<double, 16> reslicedSourceMatrix{};
+  vtkMTimeType reslicedFrom = 0;
+  vtkDataArray* scalarsUsed = nullptr;
+  double windowUsed[2] = { 0.0, 0.0 };
+  bool gradientsWanted = false;
+  slitlight::Tables tables;
+
+  void Reslice(const slitlight::ImageFrame& frame, double spacing, int threads);
+};
+
+vtkSlitLightVolumeMapper::vtkSlitLightVolumeMapper()
+  : Impl(new Internals)
+{
+  this->Image = vtkImageData::New();
+}
+
+vtkSlitLightVolumeMapper::~vtkSlitLightVolumeMapper()
+{
+  this->SetScatteringFunction(nullptr);
+  this->Image->Delete();
+  if (this->DisplayHelper)
+  {
+    this->DisplayHelper->Delete();
+  }
+}
+
+void vtkSlitLightVolumeMapper::ReleaseGraphicsResources(vtkWindow* win)
+{
+  if (this->DisplayHelper)
+  {
+    this->DisplayHelper->ReleaseGraphicsResources(win);
+  }
+}
+
+namespace
+{
+template <typename T>
+void Normalize(vtkDataArray* scalars, const double window[2], int threads, std::vector<float>& out)
+{
+  const vtkIdType n = scalars->GetNumberOfTuples();
+  const T* p = static_cast<const T*>(scalars->GetVoidPointer(0));
+  const int stride = scalars->GetNumberOfComponents();
+  out.resize(n);
+  ParallelFor(threads, n, 65536, [&](vtkIdType b, vtkIdType e) {
+    slitlight::NormalizeDensity(p, n, stride, window[0], window[1], out.data(), b, e);
+  });
+}
+}
+
+vtkImageData* vtkSlitLightVolumeMapper::RenderToImage(vtkRenderer* ren, vtkVolume* vol)
+{
+  vtkNew<vtkTimerLog> timer;
+  timer->StartTimer();
+  if (!ren || !vol)
+  {
+    vtkErrorMacro("RenderToImage needs a renderer and a volume.");
+    return nullptr;
+  }
+  if (this->GetNumberOfInputConnections(0) < 1 || !this->GetInputAlgorithm())
+  {
+    vtkErrorMacro("No input: connect a vtkImageData to the mapper.");
+    return nullptr;
+  }
+  this->GetInputAlgorithm()->Update();
+  vtkImageData* input = vtkImageData::SafeDownCast(this->GetInput());
+  if (!input)
+  {
+    vtkDataSet* ds = this->GetInput();
+    vtkErrorMacro("The input must be a vtkImageData, not "
+      << (ds ? ds->GetClassName() : "nothing") << ".");
+    return nullptr;
+  }
+  int dims[3];
+  input->GetDimensions(dims);
+  if (dims[0] < 1 || dims[1] < 1 || dims[2] < 1 || input->GetNumberOfPoints() < 1)
+  {
+    vtkErrorMacro("The input image is empty.");
+    return nullptr;
+  }
+  int cellFlag = 0;
+  vtkDataArray* scalars = this->GetScalars(
+    input, this->ScalarMode, this->ArrayAccessMode, this->ArrayId, this->ArrayName, cellFlag);
+  if (!scalars)
+  {
+    vtkErrorMacro("The input has no scalars to render.");
+    return nullptr;
+  }
+  if (cellFlag)
+  {
+    vtkErrorMacro("Cell scalars are not supported yet: use point scalars.");
+    return nullptr;
+  }
+  if (scalars->GetNumberOfComponents() != 1)
+  {
+    vtkErrorMacro("The scalars have " << scalars->GetNumberOfComponents()
+                                      << " components; only single-component scalars are supported.");
+    return nullptr;
+  }
+  vtkWindow* win = ren->GetVTKWindow();
+  const int* winSize = win ? win->GetSize() : nullptr;
+  const double* vp = ren->GetViewport();
+  const int width = winSize ? static_cast<int>(std::lround(winSize[0] * (vp[2] - vp[0]))) : 0;
+  const int height = winSize ? static_cast<int>(std::lround(winSize[1] * (vp[3] - vp[1]))) : 0;
+  if (width < 1 || height < 1)
+  {
+    vtkErrorMacro("The renderer has no size: set the render window's size.");
+    return nullptr;
+  }
+  vtkVolumeProperty* property = vol->GetProperty();
+
+  // Section 3.1: densities mapped linearly onto [0, 1] over the window.
+  double window[2] = { this->DensityWindow[0], this->DensityWindow[1] };
+  if (!(window[1] > window[0]))
+  {
+    scalars->GetFiniteRange(window, 0);
+    if (!(window[0] <= window[1]))
+    {
+      window[0] = window[1] = 0.0;
+    }
+  }
+  Internals& impl = *this->Impl;
+  const bool shade = property->GetShade(0) != 0;
+  if (impl.scalarsUsed != scalars || impl.windowUsed[0] != window[0] ||
+    impl.windowUsed[1] != window[1] || impl.source.builtFrom < scalars->GetMTime() ||
+    impl.source.builtFrom < input->GetMTime())
+  {
+    switch (scalars->GetDataType())
+    {
+      vtkTemplateMacro(Normalize<VTK_TT>(scalars, window, this->NumberOfThreads, impl.source.density));
+      default:
+        vtkErrorMacro("Unsupported scalar type " << scalars->GetDataTypeAsString() << ".");
+        return nullptr;
+    }
+    impl.source.gradient.clear();
+    std::copy(dims, dims + 3, impl.source.dims);
+    impl.source.builtFrom = std::max(scalars->GetMTime(), input->GetMTime());
+    impl.scalarsUsed = scalars;
+    impl.windowUsed[0] = window[0];
+    impl.windowUsed[1] = window[1];
+    impl.reslicedFrom = 0;
+  }
+
+  // The camera: a perspective camera is rendered as the parallel view of
+  // the same height at the focal point until exact perspective lands.
+  vtkCamera* cam = ren->GetActiveCamera();
+  vtkNew<vtkCamera> parallel;
+  parallel->DeepCopy(cam);
+  if (!cam->GetParallelProjection())
+  {
+    if (!this->WarnedPerspective)
+    {
+      vtkWarningMacro("Perspective cameras are rendered as the equivalent parallel view.");
+      this->WarnedPerspective = true;
+    }
+    parallel->SetParallelProjection(1);
+    parallel->SetParallelScale(
+      cam->GetDistance() * std::tan(vtkMath::RadiansFromDegrees(cam->GetViewAngle()) / 2.0));
+  }
+  const slitlight::ImageFrame frame = slitlight::CameraFrame(parallel, width, height);
+
+  // Index -> world: the volume's matrix times the image's index -> physical.
+  vtkNew<vtkMatrix4x4> indexToWorld;
+  vtkMatrix4x4::Multiply4x4(vol->GetMatrix(), input->GetIndexToPhysicalMatrix(), indexToWorld);
+  std::copy(&indexToWorld->Element[0][0], &indexToWorld->Element[0][0] + 16, impl.source.indexToWorld);
+
+  double minSpacing = VTK_DOUBLE_MAX;
+  for (int a = 0; a < 3; ++a)
+  {
+    const double len = std::sqrt(indexToWorld->GetElement(0, a) * indexToWorld->GetElement(0, a) +
+      indexToWorld->GetElement(1, a) * indexToWorld->GetElement(1, a) +
+      indexToWorld->GetElement(2, a) * indexToWorld->GetElement(2, a));
+    if (dims[a] > 1 && len > 0.0)
+    {
+      minSpacing = std::min(minSpacing, len);
+    }
+  }
+  if (minSpacing == VTK_DOUBLE_MAX)
+  {
+    minSpacing = 1.0;
+  }
+  const double step = this->SampleDistance > 0.0 ? this->SampleDistance : minSpacing;
+
+  slitlight::View view;
+  Prepared* volume = &impl.source;
+  this->LastRenderWasDirect = slitlight::PlaneView(frame, impl.source.indexToWorld, dims, step, view);
+  if (!this->LastRenderWasDirect)
+  {
+    // The paper's remedy for other views: rotate the volume first.
+    const std::array<double, 9> orientation = { frame.right.x, frame.right.y, frame.right.z,
+      frame.dop.x, frame.dop.y, frame.dop.z, frame.up.x, frame.up.y, frame.up.z };
+    std::array<double, 16> sourceMatrix;
+    std::copy(impl.source.indexToWorld, impl.source.indexToWorld + 16, sourceMatrix.begin());
+    if (impl.reslicedFrom != impl.source.builtFrom || orientation != impl.reslicedOrientation ||
+      sourceMatrix != impl.reslicedSourceMatrix)
+    {
+      impl.Reslice(frame, minSpacing, this->NumberOfThreads);
+      impl.reslicedOrientation = orientation;
+      impl.reslicedSourceMatrix = sourceMatrix;
+      impl.reslicedFrom = impl.source.builtFrom;
+    }
+    volume = &impl.resliced;
+    slitlight::PlaneView(frame, volume->indexToWorld, volume->dims, step, view);
+  }
+  if (shade && volume->gradient.empty())
+  {
+    ComputeGradients(*volume, this->NumberOfThreads);
+  }
+
+  slitlight::BuildTables(
+    property, this->ScatteringFunction, window[0], window[1], this->LookupTableSize, step, impl.tables);
+
+  // The light: the renderer's first switched-on light, or a headlight.
+  slitlight::Renderer kernel;
+  ren->UpdateLightsGeometryToFollowCamera();
+  vtkLight* light = nullptr;
+  vtkLightCollection* lights = ren->GetLights();
+  lights->InitTraversal();
+  for (vtkLight* l = lights->GetNextItem(); l; l = lights->GetNextItem())
+  {
+    if (l->GetSwitch())
+    {
+      light = l;
+      break;
+    }
+  }
+  if (light)
+  {
+    bool offPlane = false;
+    kernel.light = slitlight::PlaneLight(frame, light, offPlane);
+    if (offPlane && !this->WarnedDirectionalOffPlane)
+    {
+      vtkWarningMacro("The directional light leaves the slice planes; its direction is "
+                      "projected onto them (the slit light is parallel to the view-up).");
+      this->WarnedDirectionalOffPlane = true;
+    }
+  }
+  else
+  {
+    kernel.light = slitlight::Headlight();
+  }
+  kernel.light.ambient = kernel.light.color * static_cast<float>(property->GetAmbient(0));
+
+  slitlight::Volume kv;
+  kv.density = volume->density.data();
+  kv.gradient = shade ? volume->gradient.data() : nullptr;
+  std::copy(volume->dims, volume->dims + 3, kv.dims);
+  kernel.vol = &kv;
+  kernel.tab = &impl.tables;
+  kernel.view = view;
+  kernel.refl.diffuse = static_cast<float>(property->GetDiffuse(0));
+  kernel.refl.specular = static_cast<float>(property->GetSpecular(0));
+  kernel.refl.power = static_cast<float>(property->GetSpecularPower(0));
+  kernel.opt.shadows = this->Shadows != 0;
+  kernel.opt.shade = shade;
+  kernel.opt.termination = static_cast<float>(this->TerminationThreshold);
+
+  // The image: one float RGBA array, row 0 at the bottom.
+  this->Image->Initialize();
+  this->Image->SetDimensions(width, height, 1);
+  vtkNew<vtkFloatArray> rgba;
+  rgba->SetName("RGBA");
+  rgba->SetNumberOfComponents(4);
+  rgba->SetNumberOfTuples(static_cast<vtkIdType>(width) * height);
+  this->Image->GetPointData()->SetScalars(rgba);
+
+  RowFunctor rows;
+  rows.renderer = &kernel;
+  rows.rgba = rgba->GetPointer(0);
+  ParallelFor(this->NumberOfThreads, height, 1, rows);
+
+  // No output ever holds NaN or Inf.
+  float* px = rgba->GetPointer(0);
+  for (vtkIdType n = 0; n < 4 * static_cast<vtkIdType>(width) * height; ++n)
+  {
+    if (!std::isfinite(px[n]))
+    {
+      px[n] = 0.0f;
+    }
+  }
+  timer->StopTimer();
+  this->LastRenderTime = timer->GetElapsedTime();
+  return this->Image;
+}
+
+void vtkSlitLightVolumeMapper::Internals::Reslice(
+  const slitlight::ImageFrame& frame, double spacing, int threads)
+{
+  Prepared& src = this->source;
+  Prepared& dst = this->resliced;
+  // The resliced grid: axes right, dop, up through the world origin, so that
+  // it depends on the orientation only (pans and zooms reuse it).
+  const glm::dvec3 axes[3] = { frame.right, frame.dop, frame.up };
+  double lo[3] = { VTK_DOUBLE_MAX, VTK_DOUBLE_MAX, VTK_DOUBLE_MAX };
+  double hi[3] = { -VTK_DOUBLE_MAX, -VTK_DOUBLE_MAX, -VTK_DOUBLE_MAX };
+  const double* m = src.indexToWorld;
+  for (int c = 0; c < 8; ++c)
+  {
+    const double idx[3] = { (c & 1) ? src.dims[0] - 1.0 : 0.0, (c & 2) ? src.dims[1] - 1.0 : 0.0,
+      (c & 4) ? src.dims[2] - 1.0 : 0.0 };
+    glm::dvec3 w(m[3], m[7], m[11]);
+    for (int r = 0; r < 3; ++r)
+    {
+      w[r] += m[4 * r] * idx[0] + m[4 * r + 1] * idx[1] + m[4 * r + 2] * idx[2];
+    }
+    for (int a = 0; a < 3; ++a)
+    {
+      lo[a] = std::min(lo[a], glm::dot(w, axes[a]));
+      hi[a] = std::max(hi[a], glm::dot(w, axes[a]));
+    }
+  }
+  vtkNew<vtkMatrix4x4> outToWorld;
+  for (int a = 0; a < 3; ++a)
+  {
+    lo[a] = std::floor(lo[a] / spacing) * spacing;
+    dst.dims[a] = static_cast<int>(std::ceil((hi[a] - lo[a]) / spacing - 1e-9)) + 1;
+  }
+  for (int r = 0; r < 3; ++r)
+  {
+    for (int a = 0; a < 3; ++a)
+    {
+      outToWorld->SetElement(r, a, axes[a][r] * spacing);
+    }
+    outToWorld->SetElement(r, 3, axes[0][r] * lo[0] + axes[1][r] * lo[1] + axes[2][r] * lo[2]);
+  }
+  std::copy(&outToWorld->Element[0][0], &outToWorld->Element[0][0] + 16, dst.indexToWorld);
+
+  // vtkImageReslice works in index space here: output index -> input index.
+  vtkNew<vtkMatrix4x4> worldToIn;
+  worldToIn->DeepCopy(src.indexToWorld);
+  worldToIn->Invert();
+  vtkNew<vtkMatrix4x4> axesMatrix;
+  vtkMatrix4x4::Multiply4x4(worldToIn, outToWorld, axesMatrix);
+
+  vtkNew<vtkImageData> in;
+  in->SetDimensions(src.dims);
+  vtkNew<vtkFloatArray> d;
+  d->SetArray(src.density.data(), static_cast<vtkIdType>(src.density.size()), 1);
+  in->GetPointData()->SetScalars(d);
+  vtkNew<vtkImageReslice> reslice;
+  reslice->SetInputData(in);
+  reslice->SetResliceAxes(axesMatrix);
+  reslice->SetOutputSpacing(1.0, 1.0, 1.0);
+  reslice->SetOutputOrigin(0.0, 0.0, 0.0);
+  reslice->SetOutputExtent(0, dst.dims[0] - 1, 0, dst.dims[1] - 1, 0, dst.dims[2] - 1);
+  reslice->SetInterpolationModeToLinear();
+  reslice->SetBackgroundLevel(0.0);
+  if (threads > 0)
+  {
+    reslice->SetNumberOfThreads(threads);
+  }
+  reslice->Update();
+  vtkDataArray* out = reslice->GetOutput()->GetPointData()->GetScalars();
+  const float* op = static_cast<const float*>(out->GetVoidPointer(0));
+  dst.density.assign(op, op + out->GetNumberOfTuples());
+  dst.gradient.clear();
+}
+
+void vtkSlitLightVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
+{
+  vtkImageData* image = this->RenderToImage(ren, vol);
+  if (!image)
+  {
+    return;
+  }
+  if (!this->DisplayHelper)
+  {
+    this->DisplayHelper = vtkRayCastImageDisplayHelper::New();
+    if (!this->DisplayHelper)
+    {
+      vtkErrorMacro("No vtkRayCastImageDisplayHelper: load VTK::RenderingVolumeOpenGL2.");
+      return;
+    }
+    this->DisplayHelper->PreMultipliedColorsOn();
+  }
+  int dims[3];
+  image->GetDimensions(dims);
+  const float* src = static_cast<float*>(image->GetPointData()->GetScalars()->GetVoidPointer(0));
+  const size_t n = 4 * static_cast<size_t>(dims[0]) * dims[1];
+  std::vector<unsigned char> bytes(n);
+  for (size_t i = 0; i < n; ++i)
+  {
+    const float v = std::min(std::max(src[i], 0.0f), 1.0f);
+    bytes[i] = static_cast<unsigned char>(std::lround(v * 255.0f));
+  }
+  int size[2] = { dims[0], dims[1] };
+  int origin[2] = { 0, 0 };
+  this->DisplayHelper->RenderTexture(vol, ren, size, size, size, origin, -1.0f, bytes.data());
+}
+
+void vtkSlitLightVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
+{
+  this->Superclass::PrintSelf(os, indent);
+  os << indent << "Shadows: " << (this->Shadows ? "On" : "Off") << "\n";
+  os << indent << "SampleDistance: " << this->SampleDistance << "\n";
+  os << indent << "TerminationThreshold: " << this->TerminationThreshold << "\n";
+  os << indent << "LookupTableSize: " << this->LookupTableSize << "\n";
+  os << indent << "DensityWindow: " << this->DensityWindow[0] << ", " << this->DensityWindow[1]
+     << "\n";
+  os << indent << "ScatteringFunction: " << this->ScatteringFunction << "\n";
+  os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
+  os << indent << "LastRenderWasDirect: " << this->LastRenderWasDirect << "\n";
+  os << indent << "LastRenderTime: " << this->LastRenderTime << "\n";
+}

@@ -1,0 +1,173 @@
+/**
+ * @class   vtkSlitLightVolumeMapper
+ * @brief   CPU volume mapper with the slit-light model of Li, Xie and Attikiouzel (ICIP 1994)
+ *
+ * The volume is lit by a slit light parallel to the slice axis (the camera's
+ * view-up), so every slice plane is one image row and is rendered on its own:
+ * light is absorbed on its way in (real shadows), scattered isotropically and
+ * reflected (Phong, gradient normals), and composited front to back to the
+ * viewer. Traversal is object order with the paper's two arrays, adaptive
+ * termination and look-up tables; rows run in parallel with vtkSMPTools and
+ * the image is the same bit for bit for any number of threads.
+ *
+ * Transfer functions are vtkVolumeProperty's, in scalar units as usual in
+ * VTK. The density window (default: the input's scalar range) is the paper's
+ * preprocessing: scalars are mapped linearly onto [0, 1] over it and clamped,
+ * and the look-up tables span it.
+ *
+ * - Absorption f_a: the scalar opacity, corrected for the step length with
+ *   ScalarOpacityUnitDistance. It shadows the light and attenuates view rays.
+ * - Scattering f_s: opacity x colour by default, so that with Shadows and
+ *   Shade off the image is VTK's emission-absorption compositing. An explicit
+ *   ScatteringFunction (scalar units -> [0, 1], grey) overrides it; it is
+ *   scaled by SampleDistance / ScalarOpacityUnitDistance so that refining the
+ *   step converges.
+ * - Reflection: with the property's Shade on, Diffuse * (n.L) and
+ *   Specular * (R.V)^SpecularPower, both times the opacity; Ambient adds an
+ *   unshadowed Ambient * opacity * colour (the paper's I_a = 0 is Ambient 0).
+ * - Light: the renderer's first switched-on vtkLight, or a directional
+ *   headlight when there is none. Positional lights are slits through their
+ *   position; directional lights are projected onto the slice planes.
+ *
+ * RenderToImage() renders without any OpenGL context; Render() draws the
+ * same image into the render window.
+ *
+ * @sa vtkFixedPointVolumeRayCastMapper vtkImageReslice
+ */
+#ifndef vtkSlitLightVolumeMapper_h
+#define vtkSlitLightVolumeMapper_h
+
+#include "vtkSlitLightModule.h" // For export macro
+#include "vtkVolumeMapper.h"
+
+#include <memory> // For std::unique_ptr
+
+class vtkImageData;
+class vtkPiecewiseFunction;
+class vtkRayCastImageDisplayHelper;
+
+class VTKSLITLIGHT_EXPORT vtkSlitLightVolumeMapper : public vtkVolumeMapper
+{
+public:
+  static vtkSlitLightVolumeMapper* New();
+  vtkTypeMacro(vtkSlitLightVolumeMapper, vtkVolumeMapper);
+  void PrintSelf(ostream& os, vtkIndent indent) override;
+
+  /**
+   * Render into the renderer's window, as VTK's CPU mappers do.
+   */
+  void Render(vtkRenderer* ren, vtkVolume* vol) override;
+
+  /**
+   * Render without a window: returns an image of the renderer's size in
+   * pixels with one float RGBA point array ("RGBA") of linear intensity
+   * composited over black, row 0 at the bottom. The image is owned by the
+   * mapper and valid until the next call. Returns nullptr on bad input.
+   */
+  vtkImageData* RenderToImage(vtkRenderer* ren, vtkVolume* vol);
+
+  ///@{
+  /**
+   * Absorption of the incident light, i.e. real shadows (default on). Off,
+   * every sample receives the full light.
+   */
+  vtkSetMacro(Shadows, vtkTypeBool);
+  vtkGetMacro(Shadows, vtkTypeBool);
+  vtkBooleanMacro(Shadows, vtkTypeBool);
+  ///@}
+
+  ///@{
+  /**
+   * Distance between samples along the view rays, in world units. 0 (the
+   * default) means the smallest voxel spacing of the input.
+   */
+  vtkSetClampMacro(SampleDistance, double, 0.0, VTK_DOUBLE_MAX);
+  vtkGetMacro(SampleDistance, double);
+  ///@}
+
+  ///@{
+  /**
+   * Adaptive termination: a view ray stops once its transmittance falls
+   * below this, and a plane stops when all its columns have (default 0.002).
+   * 0 turns termination off.
+   */
+  vtkSetClampMacro(TerminationThreshold, double, 0.0, 1.0);
+  vtkGetMacro(TerminationThreshold, double);
+  ///@}
+
+  ///@{
+  /**
+   * Number of entries in the transfer-function look-up tables (default 4096).
+   */
+  vtkSetClampMacro(LookupTableSize, int, 2, 65536);
+  vtkGetMacro(LookupTableSize, int);
+  ///@}
+
+  ///@{
+  /**
+   * The density window: scalars in [lo, hi] map linearly to densities in
+   * [0, 1], others are clamped. hi <= lo (the default 0, 0) means the
+   * input's scalar range.
+   */
+  vtkSetVector2Macro(DensityWindow, double);
+  vtkGetVector2Macro(DensityWindow, double);
+  ///@}
+
+  ///@{
+  /**
+   * An explicit scattering function f_s (scalar units -> [0, 1], grey),
+   * overriding the default opacity x colour. nullptr restores the default.
+   */
+  virtual void SetScatteringFunction(vtkPiecewiseFunction* f);
+  vtkGetObjectMacro(ScatteringFunction, vtkPiecewiseFunction);
+  ///@}
+
+  ///@{
+  /**
+   * Threads for the slice planes; 0 (the default) uses vtkSMPTools' default.
+   */
+  vtkSetClampMacro(NumberOfThreads, int, 0, 1024);
+  vtkGetMacro(NumberOfThreads, int);
+  ///@}
+
+  /**
+   * True when the last image was rendered straight from the input slices;
+   * false when the volume was first resliced into the camera's frame.
+   */
+  vtkGetMacro(LastRenderWasDirect, bool);
+
+  /**
+   * Seconds the last RenderToImage() took.
+   */
+  vtkGetMacro(LastRenderTime, double);
+
+  void ReleaseGraphicsResources(vtkWindow*) override;
+
+protected:
+  vtkSlitLightVolumeMapper();
+  ~vtkSlitLightVolumeMapper() override;
+
+  vtkTypeBool Shadows = 1;
+  double SampleDistance = 0.0;
+  double TerminationThreshold = 0.002;
+  int LookupTableSize = 4096;
+  double DensityWindow[2] = { 0.0, 0.0 };
+  vtkPiecewiseFunction* ScatteringFunction = nullptr;
+  int NumberOfThreads = 0;
+  bool LastRenderWasDirect = true;
+  double LastRenderTime = 0.0;
+  bool WarnedPerspective = false;
+  bool WarnedDirectionalOffPlane = false;
+
+  vtkImageData* Image = nullptr;
+  vtkRayCastImageDisplayHelper* DisplayHelper = nullptr;
+
+  struct Internals;
+  std::unique_ptr<Internals> Impl;
+
+private:
+  vtkSlitLightVolumeMapper(const vtkSlitLightVolumeMapper&) = delete;
+  void operator=(const vtkSlitLightVolumeMapper&) = delete;
+};
+
+#endif

@@ -1,0 +1,254 @@
+"""Scenes shared by the command line, the tests, the examples and the bench.
+
+Everything here is plain VTK: a volume, a property, a camera that looks
+perpendicular to the slice axis (the paper's views) and a light.
+"""
+import math
+import os
+
+from vtkmodules.vtkCommonCore import vtkObject
+from vtkmodules.vtkCommonDataModel import vtkPiecewiseFunction
+from vtkmodules.vtkRenderingCore import (
+    vtkColorTransferFunction,
+    vtkLight,
+    vtkRenderer,
+    vtkRenderWindow,
+    vtkVolume,
+    vtkVolumeProperty,
+)
+
+from .vtkSlitLight import vtkSlitLightHeadPhantom, vtkSlitLightVolumeMapper
+
+#: Where the project's real test data lives (never copied into the project).
+def _default_data_dir():
+    try:
+        from ._config import SOURCE_DIR
+    except ImportError:  # pragma: no cover
+        return ""
+    return os.path.normpath(os.path.join(SOURCE_DIR, os.pardir, "shared", "data"))
+
+
+DATA_DIR = os.environ.get("SLITLIGHT_DATA") or _default_data_dir()
+
+#: Density windows (CT units) of the paper's Figure 4 on CThead.
+CTHEAD_SOFT_TISSUE = (600.0, 1400.0)
+CTHEAD_BONE = (1400.0, 2600.0)
+#: The same windows on the phantom (skin 900, brain 1100, skull 2400).
+PHANTOM_SOFT_TISSUE = (700.0, 1300.0)
+PHANTOM_BONE = (1500.0, 2500.0)
+
+
+def data_file(name):
+    """Path of a file in the shared data folder, or None when it is absent."""
+    path = os.path.join(DATA_DIR, name)
+    return path if os.path.exists(path) else None
+
+
+def phantom(dims=(128, 128, 113), spacing=(2.0, 2.0, 2.0)):
+    """The embedded default volume, as an up-to-date vtkImageData."""
+    src = vtkSlitLightHeadPhantom()
+    src.SetDimensions(*dims)
+    src.SetSpacing(*spacing)
+    src.Update()
+    return src.GetOutput()
+
+
+def read_volume(path):
+    """Reads a MetaImage (.mhd/.mha), NIfTI (.nii/.nii.gz) file or a DICOM folder.
+
+    Raises ValueError with one clear line when it cannot.
+    """
+    if not os.path.exists(path):
+        raise ValueError(f"no such file or folder: {path}")
+    lower = path.lower()
+    if os.path.isdir(path):
+        from vtkmodules.vtkIOImage import vtkDICOMImageReader
+
+        reader = vtkDICOMImageReader()
+        reader.SetDirectoryName(path)
+    elif lower.endswith((".mhd", ".mha")):
+        from vtkmodules.vtkIOImage import vtkMetaImageReader
+
+        reader = vtkMetaImageReader()
+        reader.SetFileName(path)
+    elif lower.endswith((".nii", ".nii.gz")):
+        from vtkmodules.vtkIOImage import vtkNIFTIImageReader
+
+        reader = vtkNIFTIImageReader()
+        reader.SetFileName(path)
+    else:
+        raise ValueError(f"unknown volume format (want .mhd, .mha, .nii, .nii.gz or a DICOM folder): {path}")
+    errors = _ErrorCatcher()
+    with errors:
+        reader.Update()
+    image = reader.GetOutput()
+    scalars = image.GetPointData().GetScalars() if image is not None else None
+    dims = image.GetDimensions() if image is not None else (0, 0, 0)
+    if errors.messages or scalars is None or min(dims) < 1 or scalars.GetNumberOfTuples() != dims[0] * dims[1] * dims[2]:
+        detail = errors.messages[0] if errors.messages else "no voxels read"
+        raise ValueError(f"cannot read volume {path}: {detail}")
+    return image
+
+
+class _ErrorCatcher:
+    """Collects VTK error messages while active instead of printing them."""
+
+    def __init__(self):
+        self.messages = []
+
+    def __enter__(self):
+        from vtkmodules.vtkCommonCore import vtkCommand, vtkOutputWindow, vtkStringOutputWindow
+
+        self._previous = vtkOutputWindow.GetInstance()
+        self._sink = vtkStringOutputWindow()
+        vtkOutputWindow.SetInstance(self._sink)
+        return self
+
+    def __exit__(self, *exc):
+        from vtkmodules.vtkCommonCore import vtkOutputWindow
+
+        text = self._sink.GetOutput()
+        vtkOutputWindow.SetInstance(self._previous)
+        for line in text.splitlines():
+            if "ERROR" in line or "rror" in line:
+                self.messages.append(line.strip())
+        return False
+
+
+def paper_property(window, scattering=None, shade=True, opacity_unit=None, linear_absorption=True):
+    """The paper's transfer functions over a density window.
+
+    Absorption f_a(d) = d (a ramp from 0 at the window's low end to 1 at its
+    high end). scattering=C gives f_s(d) = C for d > 0 (returned separately
+    for the mapper); colour is white. Phong: Diffuse 0.8, Specular 0.3,
+    power 20, Ambient 0 as in the paper.
+    """
+    lo, hi = window
+    prop = vtkVolumeProperty()
+    opacity = vtkPiecewiseFunction()
+    if linear_absorption:
+        opacity.AddPoint(lo, 0.0)
+        opacity.AddPoint(hi, 1.0)
+    colour = vtkColorTransferFunction()
+    colour.AddRGBPoint(lo, 1.0, 1.0, 1.0)
+    colour.AddRGBPoint(hi, 1.0, 1.0, 1.0)
+    prop.SetScalarOpacity(opacity)
+    prop.SetColor(colour)
+    prop.SetInterpolationTypeToLinear()
+    if opacity_unit:
+        prop.SetScalarOpacityUnitDistance(opacity_unit)
+    prop.SetShade(1 if shade else 0)
+    prop.SetAmbient(0.0)
+    prop.SetDiffuse(0.8)
+    prop.SetSpecular(0.3)
+    prop.SetSpecularPower(20.0)
+    fs = None
+    if scattering is not None:
+        fs = vtkPiecewiseFunction()
+        step = (hi - lo) * 1e-6
+        fs.AddPoint(lo, 0.0)
+        fs.AddPoint(lo + step, float(scattering))
+        fs.AddPoint(hi, float(scattering))
+    return prop, fs
+
+
+def make_renderer(width, height):
+    """A renderer in a render window that is never initialized (no OpenGL)."""
+    ren = vtkRenderer()
+    win = vtkRenderWindow()
+    win.SetOffScreenRendering(1)
+    win.SetSize(width, height)
+    win.AddRenderer(ren)
+    ren.SetBackground(0.0, 0.0, 0.0)
+    return ren, win
+
+
+def look_at_volume(ren, image, azimuth=0.0, elevation=0.0, up=(0.0, 0.0, 1.0), fill=1.1):
+    """Parallel camera at the volume's centre looking along +y (then rotated).
+
+    azimuth turns about the slice axis (the paper's views, no resampling);
+    elevation tilts out of the slice planes (the volume is resliced).
+    """
+    b = image.GetBounds()
+    centre = [(b[0] + b[1]) / 2, (b[2] + b[3]) / 2, (b[4] + b[5]) / 2]
+    radius = 0.5 * math.sqrt((b[1] - b[0]) ** 2 + (b[3] - b[2]) ** 2 + (b[5] - b[4]) ** 2)
+    cam = ren.GetActiveCamera()
+    cam.SetFocalPoint(*centre)
+    cam.SetPosition(centre[0], centre[1] - 4 * radius, centre[2])
+    cam.SetViewUp(*up)
+    cam.ParallelProjectionOn()
+    cam.SetParallelScale(fill * 0.5 * max(b[5] - b[4], b[1] - b[0], b[3] - b[2]))
+    cam.Azimuth(azimuth)
+    cam.Elevation(elevation)
+    cam.OrthogonalizeViewUp()
+    cam.SetClippingRange(0.1 * radius, 10 * radius)
+    return cam
+
+
+def add_light(ren, position=None, direction=None, intensity=1.0):
+    """A positional light at position, or a directional light travelling along direction."""
+    light = vtkLight()
+    light.SetLightTypeToSceneLight()
+    light.SetIntensity(intensity)
+    if position is not None:
+        light.SetPositional(1)
+        light.SetConeAngle(180.0)
+        light.SetPosition(*position)
+        cam = ren.GetActiveCamera()
+        light.SetFocalPoint(*cam.GetFocalPoint())
+    elif direction is not None:
+        light.SetPositional(0)
+        light.SetPosition(0.0, 0.0, 0.0)
+        light.SetFocalPoint(*direction)
+    ren.AddLight(light)
+    return light
+
+
+def volume_actor(image, prop, scattering=None, mapper=None):
+    """A vtkVolume with a slit-light mapper (or the given mapper) on image."""
+    if mapper is None:
+        mapper = vtkSlitLightVolumeMapper()
+    mapper.SetInputData(image)
+    if scattering is not None and hasattr(mapper, "SetScatteringFunction"):
+        mapper.SetScatteringFunction(scattering)
+    vol = vtkVolume()
+    vol.SetMapper(mapper)
+    vol.SetProperty(prop)
+    return vol, mapper
+
+
+def image_to_numpy(image):
+    """(height, width, 4) float array of a RenderToImage result."""
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+
+    w, h, _ = image.GetDimensions()
+    return vtk_to_numpy(image.GetPointData().GetScalars()).reshape(h, w, 4).copy()
+
+
+def to_rgb8(rgba):
+    """8-bit display values of a linear float RGBA image (composited over black)."""
+    import numpy as np
+
+    return np.clip(np.rint(np.clip(rgba[..., :3], 0.0, 1.0) * 255.0), 0, 255).astype(np.uint8)
+
+
+def write_png(rgba, path):
+    """Writes a (height, width, 4) float image as an 8-bit RGB PNG, row 0 at the bottom."""
+    from vtkmodules.util.numpy_support import numpy_to_vtk
+    from vtkmodules.vtkCommonDataModel import vtkImageData
+    from vtkmodules.vtkIOImage import vtkPNGWriter
+
+    rgb = to_rgb8(rgba)
+    h, w, _ = rgb.shape
+    img = vtkImageData()
+    img.SetDimensions(w, h, 1)
+    arr = numpy_to_vtk(rgb.reshape(-1, 3), deep=1)
+    img.GetPointData().SetScalars(arr)
+    writer = vtkPNGWriter()
+    writer.SetFileName(path)
+    writer.SetInputData(img)
+    writer.Write()
+    return path
+
+
+vtkObject.GlobalWarningDisplayOn()
