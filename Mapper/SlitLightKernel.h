@@ -12,6 +12,8 @@
 #ifndef SlitLightKernel_h
 #define SlitLightKernel_h
 
+#include "SlitLightRays.h"
+
 #include <glm/glm.hpp>
 
 #include <algorithm>
@@ -21,6 +23,8 @@
 
 namespace slitlight
 {
+
+constexpr double VTK_SLIT_INF = std::numeric_limits<double>::infinity();
 
 /// The preprocessed volume (section 3.1): densities linearly mapped to [0, 1].
 struct Volume
@@ -84,7 +88,7 @@ struct Options
 /// Scratch memory of one thread, reused from row to row.
 struct Scratch
 {
-  std::vector<float> lightT, transmitted; // ABSORP_PATH1 at this and the next depth
+  RayBundle rays;                         // ABSORP_PATH1: the light rays
   std::vector<float> viewT;               // ABSORP_PATH2: transmittance to the viewer
   std::vector<float> color;               // rgb accumulated per column
   std::vector<float> density;             // general case: the plane's samples (-1: outside)
@@ -110,10 +114,13 @@ struct Plane
   float Density(double x, double y) const
   {
     const int nx = vol->dims[0], ny = vol->dims[1];
-    if (!(x >= 0.0 && y >= 0.0 && x <= nx - 1 && y <= ny - 1))
+    const double eps = 1e-6; // rounding at the volume's faces
+    if (!(x >= -eps && y >= -eps && x <= nx - 1 + eps && y <= ny - 1 + eps))
     {
       return -1.0f;
     }
+    x = std::min(std::max(x, 0.0), nx - 1.0);
+    y = std::min(std::max(y, 0.0), ny - 1.0);
     int i = std::min(static_cast<int>(x), std::max(nx - 2, 0));
     int j = std::min(static_cast<int>(y), std::max(ny - 2, 0));
     const float fx = static_cast<float>(x - i), fy = static_cast<float>(y - j);
@@ -205,20 +212,6 @@ inline float LightTransmittance(const Tables& tab, int idx, double ds)
   return sigma > 0.0f ? static_cast<float>(std::exp(-static_cast<double>(sigma) * ds)) : 1.0f;
 }
 
-/// Linear interpolation in a line of values at fractional position c; samples
-/// outside [lo, hi] lie outside the volume, where the light is unattenuated.
-inline float SampleLine(const float* line, int stride, int lo, int hi, double c)
-{
-  if (c < lo - 1 || c > hi + 1)
-  {
-    return 1.0f;
-  }
-  const int a = static_cast<int>(std::floor(c));
-  const float f = static_cast<float>(c - a);
-  const float va = (a >= lo && a <= hi) ? line[static_cast<size_t>(a) * stride] : 1.0f;
-  const float vb = (a + 1 >= lo && a + 1 <= hi) ? line[static_cast<size_t>(a + 1) * stride] : 1.0f;
-  return Lerp(va, vb, f);
-}
 } // namespace detail
 
 /**
@@ -374,38 +367,80 @@ private:
     }
   }
 
-  /// Where the light ray through column position u at depth t + step crossed
-  /// depth t, in column units.
-  double BackProjectColumn(double u, double t, double step) const
+  /// In-plane index coordinates of the plane point (u, t).
+  glm::dvec3 At(const glm::dvec3& base, double u, double t) const
   {
-    if (light.positional)
-    {
-      const double uL = light.position.x, tL = light.position.y;
-      return (uL + (u - uL) * (t - tL) / (t + step - tL)) / view.du;
-    }
-    return (u - light.direction.x / light.direction.y * step) / view.du;
+    return base + (u / view.du) * view.colStep + t * view.depthStep;
   }
 
-  /// Length of the light's path between depth rows, through a sample at (u, t).
-  double LightPathPerRow(double u, double t) const
+  /// Follows every ray of the bundle across the line a of a sweep: each ray
+  /// is absorbed by the voxel it crosses there (equation 2), over its own
+  /// path length to the next line. alongDepth: the lines are depth rows.
+  void Absorb(RayBundle& rays, const detail::Plane& plane, const glm::dvec3& base, double a,
+    double step, bool alongDepth) const
   {
-    if (light.positional)
+    for (int r = 0; r < rays.count; ++r)
     {
-      return view.dt * detail::Hypot1(u - light.position.x, t - light.position.y);
+      const double b = rays.Position(r, a);
+      const glm::dvec3 p = alongDepth ? this->At(base, b, a) : this->At(base, a, b);
+      const float d = plane.Density(p.x, p.y);
+      if (d >= 0.0f)
+      {
+        const double sl = rays.Slope(r);
+        rays.T[r] *=
+          detail::LightTransmittance(*tab, tab->Index(d), step * std::sqrt(1.0 + sl * sl));
+      }
     }
-    return view.dt / light.direction.y;
   }
 
-  /// Section 3.3: one front-to-back pass over the plane, row of voxels by row
-  /// of voxels, with ABSORP_PATH1 (s.lightT, light transmittance per light
-  /// ray) and ABSORP_PATH2 (s.viewT / s.color, per image column).
+  /// The rays for a sweep along depth in direction dir (+1: away from the
+  /// viewer) over columns [iLo, iHi]; for a slit, the slopes are limited to
+  /// `maxSlope` (1: the 45-degree wedge; infinite: everything ahead).
+  void DepthRays(RayBundle& rays, int dir, int iLo, int iHi, double maxSlope) const
+  {
+    const double uLo = iLo * view.du, uHi = iHi * view.du;
+    if (!light.positional)
+    {
+      const double s = light.direction.x / light.direction.y;
+      rays.Parallel(s, view.tMin, view.tMax, uLo, uHi, view.du);
+      return;
+    }
+    const double uL = light.position.x, tL = light.position.y;
+    const double aNear = dir > 0 ? std::max(view.tMin, tL) : std::min(view.tMax, tL);
+    const double aFar = dir > 0 ? view.tMax : view.tMin;
+    double sLo = VTK_SLIT_INF, sHi = -VTK_SLIT_INF;
+    for (double a : { aNear, aFar })
+    {
+      const double da = a - tL;
+      if (std::abs(da) < 1e-12)
+      {
+        sLo = -maxSlope;
+        sHi = maxSlope;
+        continue;
+      }
+      for (double u : { uLo, uHi })
+      {
+        sLo = std::min(sLo, (u - uL) / da);
+        sHi = std::max(sHi, (u - uL) / da);
+      }
+    }
+    sLo = std::max(sLo, -maxSlope);
+    sHi = std::min(sHi, maxSlope);
+    rays.Diverging(tL, uL, sLo, std::max(sHi, sLo), aFar, view.du);
+  }
+
+  /// Section 3.3: one front-to-back pass over the plane, line of voxels by
+  /// line of voxels, with ABSORP_PATH1 (the light rays) and ABSORP_PATH2
+  /// (s.viewT and s.color, per image column).
   template <bool Shade>
   void FrontToBack(const detail::Plane& plane, const glm::dvec3& base, int nT, int iLo, int iHi,
     Scratch& s) const
   {
-    const int w = view.width;
-    s.lightT.assign(w, 1.0f);
-    s.transmitted.assign(w, 1.0f);
+    RayBundle& rays = s.rays;
+    if (opt.shadows)
+    {
+      this->DepthRays(rays, +1, iLo, iHi, VTK_SLIT_INF);
+    }
     const float term = opt.termination;
     for (int k = 0; k < nT; ++k)
     {
@@ -413,36 +448,30 @@ private:
       bool anyOpen = false;
       for (int i = iLo; i <= iHi; ++i)
       {
-        float& trans = s.transmitted[i];
-        trans = s.lightT[i];
-        if (k < s.colFirst[i] || k > s.colLast[i])
+        if (s.viewT[i] <= term)
         {
-          anyOpen = anyOpen || s.viewT[i] > term;
           continue;
         }
-        const glm::dvec3 p = base + static_cast<double>(i) * view.colStep + t * view.depthStep;
+        anyOpen = true;
+        if (k < s.colFirst[i] || k > s.colLast[i])
+        {
+          continue;
+        }
+        const double u = i * view.du;
+        const glm::dvec3 p = this->At(base, u, t);
         const float d = plane.Density(p.x, p.y);
         if (d < 0.0f)
         {
-          anyOpen = anyOpen || s.viewT[i] > term;
           continue;
         }
         const int idx = tab->Index(d);
-        if (s.viewT[i] > term)
-        {
-          const double u = i * view.du;
-          const glm::vec3 e = detail::Emission<Shade>(
-            *tab, idx, s.lightT[i], light, refl, plane, view, p.x, p.y, u, t);
-          s.color[3 * i] += s.viewT[i] * e.x;
-          s.color[3 * i + 1] += s.viewT[i] * e.y;
-          s.color[3 * i + 2] += s.viewT[i] * e.z;
-          s.viewT[i] *= 1.0f - tab->viewAlpha[idx];
-          anyOpen = anyOpen || s.viewT[i] > term;
-        }
-        if (opt.shadows)
-        {
-          trans *= detail::LightTransmittance(*tab, idx, this->LightPathPerRow(i * view.du, t));
-        }
+        const float incident = opt.shadows ? rays.Light(t, u) : 1.0f;
+        const glm::vec3 e =
+          detail::Emission<Shade>(*tab, idx, incident, light, refl, plane, view, p.x, p.y, u, t);
+        s.color[3 * i] += s.viewT[i] * e.x;
+        s.color[3 * i + 1] += s.viewT[i] * e.y;
+        s.color[3 * i + 2] += s.viewT[i] * e.z;
+        s.viewT[i] *= 1.0f - tab->viewAlpha[idx];
       }
       if (!anyOpen)
       {
@@ -450,19 +479,14 @@ private:
       }
       if (opt.shadows)
       {
-        for (int i = iLo; i <= iHi; ++i)
-        {
-          const double c = this->BackProjectColumn(i * view.du, t, view.dt);
-          s.lightT[i] = detail::SampleLine(s.transmitted.data(), 1, iLo, iHi, c);
-        }
+        this->Absorb(rays, plane, base, t, view.dt, true);
       }
     }
   }
 
   /// Light in any other place (beside, behind or inside the volume): the
-  /// light field of the plane is swept outwards from the slit, each sweep
-  /// along the axis within 45 degrees of its light rays, then the view rays
-  /// are composited front to back. Every sample is read once.
+  /// light reaching every sample of the plane is found first by sweeps
+  /// outwards from the slit, then the view rays are composited front to back.
   template <bool Shade>
   void General(const detail::Plane& plane, const glm::dvec3& base, int nT, int iLo, int iHi,
     Scratch& s) const
@@ -475,12 +499,11 @@ private:
     {
       for (int k = s.colFirst[i]; k <= s.colLast[i]; ++k)
       {
-        const glm::dvec3 p =
-          base + static_cast<double>(i) * view.colStep + (view.tMin + k * view.dt) * view.depthStep;
+        const glm::dvec3 p = this->At(base, i * view.du, view.tMin + k * view.dt);
         s.density[static_cast<size_t>(k) * w + i] = plane.Density(p.x, p.y);
       }
     }
-    this->SweepLight(nT, iLo, iHi, s);
+    this->SweepLight(plane, base, nT, iLo, iHi, s);
 
     const float term = opt.termination;
     for (int i = iLo; i <= iHi; ++i)
@@ -495,7 +518,7 @@ private:
         }
         const int idx = tab->Index(d);
         const double t = view.tMin + k * view.dt;
-        const glm::dvec3 p = base + static_cast<double>(i) * view.colStep + t * view.depthStep;
+        const glm::dvec3 p = this->At(base, i * view.du, t);
         const glm::vec3 e = detail::Emission<Shade>(
           *tab, idx, s.field[at], light, refl, plane, view, p.x, p.y, i * view.du, t);
         s.color[3 * i] += s.viewT[i] * e.x;
@@ -506,160 +529,105 @@ private:
     }
   }
 
-  /// Fills s.field with the light reaching every sample. The plane is cut by
-  /// the two diagonals through the slit into four wedges; in each, light rays
-  /// run within 45 degrees of one grid axis, so the light is carried line by
-  /// line along that axis, away from the slit (a directional light has one
-  /// wedge: the whole plane).
-  void SweepLight(int nT, int iLo, int iHi, Scratch& s) const
+  /// Fills s.field with the light reaching every sample. The two diagonals
+  /// through the slit cut the plane into four wedges; in each, the light
+  /// rays run within 45 degrees of one grid axis and are followed line by
+  /// line along it, away from the slit. A directional light has one wedge:
+  /// the whole plane, swept along the axis nearer its direction.
+  void SweepLight(const detail::Plane& plane, const glm::dvec3& base, int nT, int iLo, int iHi,
+    Scratch& s) const
   {
+    if (!opt.shadows)
+    {
+      return;
+    }
     const int w = view.width;
-    const double du = view.du, dt = view.dt, t0 = view.tMin;
-    // Plane coordinates of the slit in grid units (column, depth index).
+    const double du = view.du, dt = view.dt;
     const bool pos = light.positional;
-    const double cL = pos ? light.position.x / du : 0.0;
-    const double kL = pos ? (light.position.y - t0) / dt : 0.0;
-    auto inDepthWedge = [&](int i, int k) {
-      return std::abs((i - cL) * du) <= std::abs((k - kL) * dt);
+    const double uL = light.position.x, tL = light.position.y;
+    // Which wedge a sample belongs to: depth-wise when |du| <= |dt| from the slit.
+    auto depthWise = [&](int i, int k) {
+      return std::abs(i * du - uL) <= std::abs(view.tMin + k * dt - tL);
     };
-    auto transmittedAt = [&](size_t at, double ds) {
-      const float d = s.density[at];
-      return d < 0.0f ? s.field[at] : s.field[at] * detail::LightTransmittance(*tab, tab->Index(d), ds);
-    };
-    std::vector<float>& line = s.transmitted;
-    line.resize(std::max(w, nT));
+    RayBundle& rays = s.rays;
 
-    // Sweeps along depth (lines are depth rows k).
     for (int dir = -1; dir <= 1; dir += 2)
     {
-      if (!pos && !(dir * light.direction.y >= std::abs(light.direction.x)))
+      // Along depth: the lines are the depth rows k.
+      if (pos || dir * light.direction.y >= std::abs(light.direction.x))
       {
-        continue;
-      }
-      int kStart = dir > 0 ? 0 : nT - 1;
-      if (pos)
-      {
-        kStart = dir > 0 ? std::max(0, static_cast<int>(std::floor(kL)) + 1)
-                         : std::min(nT - 1, static_cast<int>(std::ceil(kL)) - 1);
-      }
-      bool havePrev = false;
-      for (int k = kStart; k >= 0 && k < nT; k += dir)
-      {
-        const double t = t0 + k * dt;
-        // The previous line's transmitted light, in this wedge only.
-        int lo = iHi + 1, hi = iLo - 1;
-        if (havePrev)
+        this->DepthRays(rays, dir, iLo, iHi, pos ? 1.0 : VTK_SLIT_INF);
+        int kFirst = dir > 0 ? 0 : nT - 1;
+        if (pos)
         {
-          const int kp = k - dir;
+          // The first depth row beyond the slit, in the sweep's direction.
+          kFirst = dir > 0 ? std::max(0, static_cast<int>(std::floor((tL - view.tMin) / dt)) + 1)
+                           : std::min(nT - 1, static_cast<int>(std::ceil((tL - view.tMin) / dt)) - 1);
+        }
+        for (int k = kFirst; k >= 0 && k < nT; k += dir)
+        {
+          const double t = view.tMin + k * dt;
           for (int i = iLo; i <= iHi; ++i)
           {
-            if (!pos || inDepthWedge(i, kp))
+            if (!pos || depthWise(i, k))
             {
-              const double ds = pos ? dt * detail::Hypot1((i - cL) * du, t - dir * dt - light.position.y)
-                                    : dt / std::abs(light.direction.y);
-              line[i] = transmittedAt(static_cast<size_t>(kp) * w + i, ds);
-              lo = std::min(lo, i);
-              hi = std::max(hi, i);
+              s.field[static_cast<size_t>(k) * w + i] = rays.Light(t, i * du);
             }
           }
+          this->Absorb(rays, plane, base, t, dt, true);
         }
-        for (int i = iLo; i <= iHi; ++i)
+      }
+      // Along the columns: the lines are the columns i.
+      if (pos || dir * light.direction.x > std::abs(light.direction.y))
+      {
+        const double tLo = view.tMin, tHi = view.tMin + (nT - 1) * dt;
+        if (!pos)
         {
-          if (pos && !inDepthWedge(i, k))
-          {
-            continue;
-          }
-          float lit = 1.0f;
-          if (havePrev && lo <= hi)
-          {
-            double c;
-            if (pos)
-            {
-              const double tp = t - dir * dt;
-              c = cL + (i - cL) * (tp - light.position.y) / (t - light.position.y);
-            }
-            else
-            {
-              c = i - light.direction.x / light.direction.y * (dir * dt) / du;
-            }
-            // Rays never cross a wedge edge: a position just beyond it (by
-            // rounding to the grid) takes the edge's value.
-            if (pos)
-            {
-              const double r = std::abs(k - dir - kL) * dt / du;
-              c = std::min(std::max(c, std::ceil(cL - r)), std::floor(cL + r));
-            }
-            lit = detail::SampleLine(line.data(), 1, lo, hi, c);
-          }
-          s.field[static_cast<size_t>(k) * w + i] = lit;
+          rays.Parallel(light.direction.y / light.direction.x, iLo * du, iHi * du, tLo, tHi, dt);
         }
-        havePrev = true;
-      }
-    }
-
-    // Sweeps along the columns (lines are image columns i).
-    for (int dir = -1; dir <= 1; dir += 2)
-    {
-      if (!pos && dir * light.direction.x <= std::abs(light.direction.y))
-      {
-        continue;
-      }
-      int iStart = dir > 0 ? iLo : iHi;
-      if (pos)
-      {
-        iStart = dir > 0 ? std::max(iLo, static_cast<int>(std::floor(cL)) + 1)
-                         : std::min(iHi, static_cast<int>(std::ceil(cL)) - 1);
-      }
-      bool havePrev = false;
-      for (int i = iStart; i >= iLo && i <= iHi; i += dir)
-      {
-        const double u = i * du;
-        int lo = nT, hi = -1;
-        if (havePrev)
+        else
         {
-          const int ip = i - dir;
+          const double aNear = dir > 0 ? std::max(iLo * du, uL) : std::min(iHi * du, uL);
+          const double aFar = dir > 0 ? iHi * du : iLo * du;
+          if (dir * (aFar - uL) <= 0.0)
+          {
+            continue; // no column lies on this side of the slit
+          }
+          double sLo = 1.0, sHi = -1.0;
+          for (double a : { aNear, aFar })
+          {
+            const double da = a - uL;
+            if (std::abs(da) < 1e-12)
+            {
+              sLo = -1.0;
+              sHi = 1.0;
+              continue;
+            }
+            for (double t : { tLo, tHi })
+            {
+              sLo = std::min(sLo, (t - tL) / da);
+              sHi = std::max(sHi, (t - tL) / da);
+            }
+          }
+          sLo = std::max(sLo, -1.0);
+          sHi = std::min(sHi, 1.0);
+          rays.Diverging(uL, tL, sLo, std::max(sLo, sHi), aFar, dt);
+        }
+        const int iFirst = pos ? (dir > 0 ? std::max(iLo, static_cast<int>(std::floor(uL / du)) + 1)
+                                          : std::min(iHi, static_cast<int>(std::ceil(uL / du)) - 1))
+                               : (dir > 0 ? iLo : iHi);
+        for (int i = iFirst; i >= iLo && i <= iHi; i += dir)
+        {
+          const double u = i * du;
           for (int k = 0; k < nT; ++k)
           {
-            if (!pos || !inDepthWedge(ip, k))
+            if (!pos || !depthWise(i, k))
             {
-              const double ds = pos
-                ? du * detail::Hypot1(t0 + k * dt - light.position.y, u - dir * du - light.position.x)
-                : du / std::abs(light.direction.x);
-              line[k] = transmittedAt(static_cast<size_t>(k) * w + ip, ds);
-              lo = std::min(lo, k);
-              hi = std::max(hi, k);
+              s.field[static_cast<size_t>(k) * w + i] = rays.Light(u, view.tMin + k * dt);
             }
           }
+          this->Absorb(rays, plane, base, u, du, false);
         }
-        for (int k = 0; k < nT; ++k)
-        {
-          if (pos && inDepthWedge(i, k))
-          {
-            continue;
-          }
-          float lit = 1.0f;
-          if (havePrev && lo <= hi)
-          {
-            double c;
-            if (pos)
-            {
-              const double up = u - dir * du;
-              c = kL + (k - kL) * (up - light.position.x) / (u - light.position.x);
-            }
-            else
-            {
-              c = k - light.direction.y / light.direction.x * (dir * du) / dt;
-            }
-            if (pos)
-            {
-              const double r = std::abs(i - dir - cL) * du / dt;
-              c = std::min(std::max(c, std::floor(kL - r) + 1.0), std::ceil(kL + r) - 1.0);
-            }
-            lit = detail::SampleLine(line.data(), 1, lo, hi, c);
-          }
-          s.field[static_cast<size_t>(k) * w + i] = lit;
-        }
-        havePrev = true;
       }
     }
   }

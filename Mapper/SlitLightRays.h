@@ -1,0 +1,97 @@
+// SlitLightRays.h: ABSORP_PATH1 of section 3.3, the transmittance of every
+// light ray of a slice plane up to the current line of voxels.
+//
+// A sweep crosses the plane line by line along one axis a (depth t, or the
+// column axis u); b is the other axis. Each light ray keeps its own
+// transmittance and is followed exactly along its straight path, so sharp
+// shadows stay sharp however far they are cast; the light at a sample is
+// interpolated once, between the two rays that pass either side of it.
+#ifndef SlitLightRays_h
+#define SlitLightRays_h
+
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
+namespace slitlight
+{
+
+struct RayBundle
+{
+  // Diverging rays leave the slit at (aL, bL) with slopes db/da of
+  // first + r * spacing; parallel rays have one slope and start at
+  // b = first + r * spacing on the line a = 0.
+  bool diverging = false;
+  double aL = 0.0, bL = 0.0;
+  double slope = 0.0;
+  double first = 0.0, spacing = 1.0;
+  int count = 0;
+  std::vector<float> T; // ABSORP_PATH1[r]
+
+  double Slope(int r) const { return diverging ? first + r * spacing : slope; }
+
+  /// Where ray r crosses the line a.
+  double Position(int r, double a) const
+  {
+    return diverging ? bL + (a - aL) * (first + r * spacing) : first + r * spacing + a * slope;
+  }
+
+  /// The light reaching (a, b): interpolated between the two nearest rays.
+  float Light(double a, double b) const
+  {
+    double c;
+    if (diverging)
+    {
+      const double da = a - aL;
+      if (std::abs(da) < 1e-12)
+      {
+        return 1.0f; // at the slit itself
+      }
+      c = ((b - bL) / da - first) / spacing;
+    }
+    else
+    {
+      c = (b - a * slope - first) / spacing;
+    }
+    c = std::min(std::max(c, 0.0), static_cast<double>(count - 1));
+    const int r = std::min(static_cast<int>(c), std::max(count - 2, 0));
+    const float f = static_cast<float>(c - r);
+    const float t0 = T[r], t1 = T[std::min(r + 1, count - 1)];
+    return t0 + (t1 - t0) * f;
+  }
+
+  /// Parallel rays of slope db/da covering b in [bLo, bHi] on every line
+  /// a in [aLo, aHi], spacing apart.
+  void Parallel(double s, double aLo, double aHi, double bLo, double bHi, double step)
+  {
+    diverging = false;
+    slope = s;
+    this->Spread(bLo - std::max(s * aLo, s * aHi), bHi - std::min(s * aLo, s * aHi), step);
+  }
+
+  /// Rays from the slit (a0, b0) with slopes in [sLo, sHi], spaced so that
+  /// neighbouring rays are at most `step` apart on the farthest line aFar.
+  void Diverging(double a0, double b0, double sLo, double sHi, double aFar, double step)
+  {
+    diverging = true;
+    aL = a0;
+    bL = b0;
+    this->Spread(sLo, sHi, step / std::max(std::abs(aFar - a0), step));
+  }
+
+private:
+  /// Rays spaced `step` apart over [lo, hi] and one beyond each end, placed
+  /// symmetrically about the middle (a symmetric scene stays symmetric).
+  void Spread(double lo, double hi, double step)
+  {
+    const int half = static_cast<int>(std::ceil(0.5 * (hi - lo) / step - 1e-9)) + 1;
+    spacing = step;
+    first = 0.5 * (lo + hi) - half * step;
+    count = 2 * half + 1;
+    T.assign(count, 1.0f);
+  }
+};
+
+} // namespace slitlight
+
+#endif

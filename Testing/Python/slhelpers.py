@@ -1,0 +1,95 @@
+"""Small scenes for the analytic tests: volumes from numpy arrays, a camera
+whose pixels are one world unit wide, and a one-call render."""
+import numpy as np
+from vtkmodules.util.numpy_support import numpy_to_vtk
+from vtkmodules.vtkCommonDataModel import vtkImageData, vtkPiecewiseFunction
+from vtkmodules.vtkRenderingCore import vtkColorTransferFunction, vtkVolumeProperty
+
+from slitlight import scenes
+
+
+def volume_from_array(a, spacing=(1.0, 1.0, 1.0), origin=(0.0, 0.0, 0.0)):
+    """vtkImageData from a numpy array indexed [z, y, x] (x fastest in memory)."""
+    a = np.ascontiguousarray(a)
+    img = vtkImageData()
+    img.SetDimensions(a.shape[2], a.shape[1], a.shape[0])
+    img.SetSpacing(*spacing)
+    img.SetOrigin(*origin)
+    arr = numpy_to_vtk(a.ravel(), deep=1)
+    arr.SetName("density")
+    img.GetPointData().SetScalars(arr)
+    return img
+
+
+def step_property(threshold=0.5, opacity=1.0, unit=1.0, shade=False, lo=0.0, hi=1.0):
+    """Opacity 0 below threshold and `opacity` above it; white; scalars in [lo, hi]."""
+    prop = vtkVolumeProperty()
+    f = vtkPiecewiseFunction()
+    f.AddPoint(lo, 0.0)
+    f.AddPoint(threshold - 1e-6, 0.0)
+    f.AddPoint(threshold, opacity)
+    f.AddPoint(hi, opacity)
+    c = vtkColorTransferFunction()
+    c.AddRGBPoint(lo, 1.0, 1.0, 1.0)
+    c.AddRGBPoint(hi, 1.0, 1.0, 1.0)
+    prop.SetScalarOpacity(f)
+    prop.SetColor(c)
+    prop.SetScalarOpacityUnitDistance(unit)
+    prop.SetInterpolationTypeToLinear()
+    prop.SetShade(1 if shade else 0)
+    prop.SetAmbient(0.0)
+    prop.SetDiffuse(1.0)
+    prop.SetSpecular(0.0)
+    return prop
+
+
+def pixel_camera(ren, width, height, centre, distance=1000.0):
+    """Parallel camera looking along +y with view-up +z, one world unit per
+    pixel, centred on `centre`: pixel i's centre is at x = centre[0] + i + 0.5 - width / 2."""
+    cam = ren.GetActiveCamera()
+    cam.ParallelProjectionOn()
+    cam.SetFocalPoint(*centre)
+    cam.SetPosition(centre[0], centre[1] - distance, centre[2])
+    cam.SetViewUp(0.0, 0.0, 1.0)
+    cam.SetParallelScale(height / 2.0)
+    cam.SetClippingRange(1.0, 2 * distance)
+    return cam
+
+
+class Scene:
+    """A renderer of a fixed size, a volume and a slit-light mapper."""
+
+    def __init__(self, image, prop, width, height, centre=None, mapper_setup=None):
+        self.ren, self.win = scenes.make_renderer(width, height)
+        self.vol, self.mapper = scenes.volume_actor(image, prop)
+        self.ren.AddVolume(self.vol)
+        self.mapper.SetTerminationThreshold(0.0)
+        self.mapper.SetSampleDistance(1.0)
+        if centre is None:
+            b = image.GetBounds()
+            centre = ((b[0] + b[1]) / 2, (b[2] + b[3]) / 2, (b[4] + b[5]) / 2)
+        self.centre = centre
+        self.cam = pixel_camera(self.ren, width, height, centre)
+        self.width, self.height = width, height
+        if mapper_setup:
+            mapper_setup(self.mapper)
+
+    def pixel_x(self, i):
+        return self.centre[0] + i + 0.5 - self.width / 2.0
+
+    def pixel_z(self, j):
+        return self.centre[2] + j + 0.5 - self.height / 2.0
+
+    def render(self):
+        out = self.mapper.RenderToImage(self.ren, self.vol)
+        assert out is not None
+        img = scenes.image_to_numpy(out)
+        assert np.isfinite(img).all()
+        return img
+
+
+def ramp(n):
+    f = vtkPiecewiseFunction()
+    f.AddPoint(0.0, 0.0)
+    f.AddPoint(1.0, 1.0)
+    return f
