@@ -97,6 +97,7 @@ struct vtkSlitLightVolumeMapper::Internals
   double windowUsed[2] = { 0.0, 0.0 };
   bool gradientsWanted = false;
   slitlight::Tables tables;
+  std::vector<unsigned char> texture; // what Render() draws
 
   void Reslice(const slitlight::ImageFrame& frame, double spacing, int threads);
 };
@@ -468,16 +469,30 @@ void vtkSlitLightVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   int dims[3];
   image->GetDimensions(dims);
   const float* src = static_cast<float*>(image->GetPointData()->GetScalars()->GetVoidPointer(0));
-  const size_t n = 4 * static_cast<size_t>(dims[0]) * dims[1];
-  std::vector<unsigned char> bytes(n);
-  for (size_t i = 0; i < n; ++i)
+  // The helper stretches its texture so that the first and last texel
+  // centres land on the viewport's edges. A texture of 2n + 1 texels per
+  // axis with pixel k in texel 2k + 1 puts every pixel centre exactly on a
+  // texel centre, so the window shows the image's own pixels, unfiltered.
+  const int tw = 2 * dims[0] + 1, th = 2 * dims[1] + 1;
+  this->Impl->texture.assign(4 * static_cast<size_t>(tw) * th, 0);
+  unsigned char* tex = this->Impl->texture.data();
+  for (int y = 0; y < th; ++y)
   {
-    const float v = std::min(std::max(src[i], 0.0f), 1.0f);
-    bytes[i] = static_cast<unsigned char>(std::lround(v * 255.0f));
+    const int j = std::min(std::max((y - 1) / 2, 0), dims[1] - 1);
+    for (int x = 0; x < tw; ++x)
+    {
+      const int i = std::min(std::max((x - 1) / 2, 0), dims[0] - 1);
+      const float* px = src + 4 * (static_cast<size_t>(j) * dims[0] + i);
+      unsigned char* out = tex + 4 * (static_cast<size_t>(y) * tw + x);
+      for (int c = 0; c < 4; ++c)
+      {
+        out[c] = static_cast<unsigned char>(std::lround(std::min(std::max(px[c], 0.0f), 1.0f) * 255.0f));
+      }
+    }
   }
-  int size[2] = { dims[0], dims[1] };
+  int size[2] = { tw, th };
   int origin[2] = { 0, 0 };
-  this->DisplayHelper->RenderTexture(vol, ren, size, size, size, origin, -1.0f, bytes.data());
+  this->DisplayHelper->RenderTexture(vol, ren, size, size, size, origin, -1.0f, tex);
 }
 
 void vtkSlitLightVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)

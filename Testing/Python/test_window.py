@@ -1,0 +1,114 @@
+"""Window tests (run under Xvfb): Render() shows exactly RenderToImage's
+pixels, and with shadows and shading off the image is VTK's emission-absorption
+compositing, held against vtkFixedPointVolumeRayCastMapper."""
+import os
+
+import numpy as np
+import pytest
+from vtkmodules.util.numpy_support import vtk_to_numpy
+from vtkmodules.vtkRenderingCore import vtkWindowToImageFilter
+from vtkmodules.vtkRenderingVolume import vtkFixedPointVolumeRayCastMapper
+
+from slitlight import scenes
+
+pytestmark = pytest.mark.skipif(not os.environ.get("DISPLAY"), reason="needs an X display (run under xvfb-run)")
+
+# Windows stay alive until the process ends: destroying one offscreen window
+# before making the next was seen to give the fixed-point mapper a wrong aspect.
+_keep = []
+
+
+def window_pixels(win):
+    w2i = vtkWindowToImageFilter()
+    w2i.SetInput(win)
+    w2i.ReadFrontBufferOff()
+    w2i.Update()
+    out = w2i.GetOutput()
+    w, h, _ = out.GetDimensions()
+    return vtk_to_numpy(out.GetPointData().GetScalars()).reshape(h, w, -1)[..., :3].astype(int)
+
+
+def scene(width, height, azimuth, shade=True, mapper=None):
+    image = scenes.phantom((64, 64, 56), (4.0, 4.0, 4.0))
+    prop, fs = scenes.paper_property(scenes.PHANTOM_SOFT_TISSUE, scattering=None, shade=shade, opacity_unit=4.0)
+    ren, win = scenes.make_renderer(width, height)
+    vol, m = scenes.volume_actor(image, prop, fs, mapper=mapper)
+    ren.AddVolume(vol)
+    scenes.look_at_volume(ren, image, azimuth=azimuth)
+    _keep.append((ren, win, vol, m))
+    return ren, win, vol, m
+
+
+@pytest.mark.parametrize("azimuth, elevation", [(30.0, 0.0), (0.0, 35.0)])
+def test_window_shows_the_headless_image(azimuth, elevation):
+    ren, win, vol, m = scene(200, 150, azimuth)
+    if elevation:
+        ren.GetActiveCamera().Elevation(elevation)
+        ren.GetActiveCamera().OrthogonalizeViewUp()
+    head = scenes.to_rgb8(scenes.image_to_numpy(m.RenderToImage(ren, vol))).astype(int)
+    assert head.max() > 100
+    win.Render()
+    px = window_pixels(win)
+    assert px.shape == head.shape
+    assert np.abs(px - head).max() == 0
+
+
+def semi_transparent(prop):
+    o = prop.GetScalarOpacity()
+    o.RemoveAllPoints()
+    o.AddPoint(700.0, 0.0)
+    o.AddPoint(1300.0, 0.15)
+    c = prop.GetRGBTransferFunction()
+    c.RemoveAllPoints()
+    c.AddRGBPoint(700.0, 0.2, 0.3, 0.9)
+    c.AddRGBPoint(1300.0, 1.0, 0.9, 0.6)
+
+
+def inside_both(a, b, margin=2):
+    """Pixels non-black in both images and at least `margin` pixels from either silhouette."""
+    m = (a.sum(-1) > 0) & (b.sum(-1) > 0)
+    for _ in range(margin):
+        e = m.copy()
+        for dy in (-1, 0, 1):
+            for dx in (-1, 0, 1):
+                e &= np.roll(np.roll(m, dy, 0), dx, 1)
+        m = e
+    return m
+
+
+@pytest.mark.parametrize("azimuth", [0.0, 20.0])
+def test_unshaded_unshadowed_image_matches_the_fixed_point_mapper(azimuth):
+    # Same transfer functions, camera and sample distance; shadows and
+    # shading off: both are emission-absorption compositing.
+    ren, win, vol, m = scene(160, 160, azimuth, shade=False)
+    semi_transparent(vol.GetProperty())
+    m.ShadowsOff()
+    m.SetTerminationThreshold(0.0)
+    m.SetSampleDistance(1.0)
+    ours = scenes.to_rgb8(scenes.image_to_numpy(m.RenderToImage(ren, vol))).astype(int)
+
+    fren, fwin, fvol, fm = scene(160, 160, azimuth, shade=False, mapper=vtkFixedPointVolumeRayCastMapper())
+    semi_transparent(fvol.GetProperty())
+    fm.SetSampleDistance(1.0)
+    fm.SetAutoAdjustSampleDistances(0)
+    fm.SetImageSampleDistance(1.0)
+    fwin.Render()
+    theirs = window_pixels(fwin)
+    assert ours.max() > 150 and theirs.max() > 150
+    # Stated bounds (docs/model.md), in grey levels of 255: inside the
+    # silhouette RMSE < 2 and mean difference < 1. At the silhouette the
+    # fixed-point image is about half a pixel larger (its display helper
+    # stretches the image so that texel centres land on the viewport's
+    # edges), so the whole image is only held to RMSE < 8.
+    inner = inside_both(ours, theirs)
+    assert inner.sum() > 0.3 * inner.size
+    d = (ours - theirs)[inner].astype(float)
+    assert np.sqrt(np.mean(d ** 2)) < 2.0
+    assert abs(d.mean()) < 1.0
+    full = np.sqrt(np.mean((ours - theirs).astype(float) ** 2))
+    assert full < 8.0
+    # The comparison can fail: a shifted image does, and so does a mirrored
+    # one where the view is not symmetric.
+    wrongs = [np.roll(ours, 3, axis=1)] + ([ours[:, ::-1]] if azimuth else [])
+    for wrong in wrongs:
+        assert np.sqrt(np.mean((wrong - theirs)[inner].astype(float) ** 2)) > 2.0
