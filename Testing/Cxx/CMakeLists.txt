@@ -1,1 +1,26 @@
+# C++ tests. Executables open windows only under Xvfb (tools/test.sh).
+add_executable(TestSlitLightScenes TestSlitLightScenes.cxx)
+target_link_libraries(TestSlitLightScenes PRIVATE
+  SlitLight::vtkSlitLight VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2
+  VTK::IOImage VTK::IOXML VTK::TestingRendering VTK::InteractionStyle)
+vtk_module_autoinit(TARGETS TestSlitLightScenes MODULES
+  VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::InteractionStyle)
 
+set(slitlight_scenes phantom cthead_soft_front cthead_soft_side cthead_bone_front cthead_bone_side)
+foreach (scene IN LISTS slitlight_scenes)
+  add_test(NAME "Cxx.Scene.${scene}"
+    COMMAND TestSlitLightScenes ${scene}
+      -D "${SLITLIGHT_DATA_DIR}" -R "${SLITLIGHT_REFERENCE_DIR}"
+      -V "${SLITLIGHT_BASELINE_DIR}/${scene}.png" -T "${CMAKE_BINARY_DIR}/Testing/Temporary")
+  set_tests_properties("Cxx.Scene.${scene}" PROPERTIES SKIP_RETURN_CODE 125)
+endforeach ()
+
+# Regenerates the stored references and baselines after an intended change
+# of the images: cmake --build build --target slitlight_regenerate_references
+set(regen_commands)
+foreach (scene IN LISTS slitlight_scenes)
+  list(APPEND regen_commands COMMAND xvfb-run -a -s "-screen 0 1280x1024x24 -noreset"
+    $<TARGET_FILE:TestSlitLightScenes> ${scene} -D "${SLITLIGHT_DATA_DIR}" -R "${SLITLIGHT_REFERENCE_DIR}"
+    -V "${SLITLIGHT_BASELINE_DIR}/${scene}.png" -T "${CMAKE_BINARY_DIR}/Testing/Temporary" --regenerate)
+endforeach ()
+add_custom_target(slitlight_regenerate_references ${regen_commands} DEPENDS TestSlitLightScenes VERBATIM)
