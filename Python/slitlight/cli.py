@@ -1,0 +1,441 @@
+"""The command line: ``python3 -m slitlight render [INPUT] -o OUT.png``.
+
+Renders a volume (a MetaImage or NIfTI file, a DICOM folder, or the embedded
+head phantom when no INPUT is given) with vtkSlitLightVolumeMapper's
+RenderToImage, without any window, and writes an 8-bit PNG.
+
+Every failure is one line on stderr starting with ``slitlight: error:`` and
+a non-zero exit status; VTK's own messages are caught and never printed as
+they are.
+"""
+import argparse
+import contextlib
+import math
+import os
+import re
+import sys
+import tempfile
+
+PROG = "slitlight"
+
+#: The default scattering constant f_s: the default phantom scene is lit
+#: without going black or saturating (its 99th percentile stays below 1).
+DEFAULT_SCATTERING = 0.05
+#: The default light travels this many degrees off the view direction,
+#: towards the viewer's right (it comes from the front left), in the slice planes.
+DEFAULT_LIGHT_DEGREES = 30.0
+
+
+class CliError(Exception):
+    """A failure to report as one ``slitlight: error:`` line."""
+
+
+# ---------------------------------------------------------------------------
+# Options
+
+
+def _on_off(text):
+    value = text.strip().lower()
+    if value in ("on", "yes", "true", "1"):
+        return True
+    if value in ("off", "no", "false", "0"):
+        return False
+    raise argparse.ArgumentTypeError(f"expected on or off, not {text!r}")
+
+
+def _finite(text):
+    try:
+        value = float(text)
+    except ValueError:
+        raise argparse.ArgumentTypeError(f"not a number: {text!r}") from None
+    if not math.isfinite(value):
+        raise argparse.ArgumentTypeError(f"not a finite number: {text!r}")
+    return value
+
+
+def _unit_interval(text):
+    value = _finite(text)
+    if not 0.0 <= value <= 1.0:
+        raise argparse.ArgumentTypeError(f"must be between 0 and 1, not {text}")
+    return value
+
+
+def _non_negative(text):
+    value = _finite(text)
+    if value < 0.0:
+        raise argparse.ArgumentTypeError(f"must not be negative, not {text}")
+    return value
+
+
+def _whole_number(lo, hi, what):
+    """An argparse type: an integer in [lo, hi]; `what` says what the range is."""
+
+    def parse(text):
+        try:
+            value = int(text)
+        except ValueError:
+            raise argparse.ArgumentTypeError(f"not a whole number: {text!r}") from None
+        if not lo <= value <= hi:
+            raise argparse.ArgumentTypeError(f"{what} run from {lo} to {hi}, not {text}")
+        return value
+
+    return parse
+
+
+_pixels = _whole_number(1, 16384, "image sizes (pixels)")
+_threads = _whole_number(0, 1024, "threads (0: automatic)")
+
+
+def _sign(text):
+    if text.strip() in ("1", "+1", "+"):
+        return 1
+    if text.strip() in ("-1", "-"):
+        return -1
+    raise argparse.ArgumentTypeError(f"expected +1 or -1, not {text!r}")
+
+
+class ArgumentParser(argparse.ArgumentParser):
+    """argparse, with its errors as one ``slitlight: error:`` line (exit status 2)."""
+
+    def error(self, message):
+        self.exit(2, f"{PROG}: error: {one_line(message)} (see {self.prog} --help)\n")
+
+
+def build_parser():
+    parser = ArgumentParser(
+        prog=PROG, description="Slit-light volume rendering (Li, Xie and Attikiouzel, ICIP 1994).")
+    commands = parser.add_subparsers(dest="command", metavar="COMMAND")
+    commands.required = True
+    render = commands.add_parser(
+        "render", help="render a volume to a PNG",
+        description="Renders a volume to a PNG without opening a window. Without INPUT the "
+        "embedded head phantom is rendered.")
+    render.add_argument("input", nargs="?", metavar="INPUT",
+                        help="a MetaImage file (.mhd/.mha), a NIfTI file (.nii/.nii.gz) or a DICOM "
+                        "folder (default: the embedded head phantom)")
+    render.add_argument("-o", "--output", required=True, metavar="OUT.png", help="the PNG to write")
+    render.add_argument("--size", nargs=2, type=_pixels, default=(512, 512), metavar=("W", "H"),
+                        help="image size in pixels (default 512 512)")
+    render.add_argument("--azimuth", type=_finite, default=0.0, metavar="DEG",
+                        help="turn the view about the slice axis (default 0: the face)")
+    render.add_argument("--elevation", type=_finite, default=0.0, metavar="DEG",
+                        help="tilt the view out of the slice planes; the volume is resliced (default 0)")
+    render.add_argument("--up-z-sign", type=_sign, default=1, metavar="{+1,-1}",
+                        help="view-up along +z or -z (default +1; CThead has the top of its skull "
+                        "at z = 0, so -1 shows it upright)")
+    light = render.add_mutually_exclusive_group()
+    light.add_argument("--light-position", nargs=3, type=_finite, metavar=("X", "Y", "Z"),
+                       help="a positional light (a slit through this world point)")
+    light.add_argument("--light-direction", nargs=3, type=_finite, metavar=("X", "Y", "Z"),
+                       help="a directional light travelling along this world vector (default: "
+                       f"{DEFAULT_LIGHT_DEGREES:g} degrees off the view direction, from the front left)")
+    render.add_argument("--light-intensity", type=_non_negative, default=1.0, metavar="I",
+                        help="intensity of the light (default 1)")
+    render.add_argument("--absorption", choices=("linear",), default="linear",
+                        help="absorption function f_a: linear, f_a(d) = d over the window (default)")
+    render.add_argument("--scattering", type=_unit_interval, default=DEFAULT_SCATTERING, metavar="C",
+                        help=f"constant scattering function f_s = C in [0, 1] (default {DEFAULT_SCATTERING:g})")
+    render.add_argument("--window", nargs=2, type=_finite, metavar=("LO", "HI"),
+                        help="density window in scalar units (default: soft tissue for the phantom, "
+                        "the scalar range for a file)")
+    render.add_argument("--shading", type=_on_off, default=True, metavar="on|off",
+                        help="Phong reflection (default on)")
+    render.add_argument("--shadows", type=_on_off, default=True, metavar="on|off",
+                        help="absorption of the incident light (default on)")
+    render.add_argument("--termination", type=_unit_interval, default=None, metavar="T",
+                        help="adaptive termination threshold in [0, 1], 0 = off "
+                        "(default: the mapper's, 0.002)")
+    render.add_argument("--sample-distance", type=_non_negative, default=0.0, metavar="D",
+                        help="step along the view rays in world units (default 0: the smallest spacing)")
+    render.add_argument("--threads", type=_threads, default=0, metavar="N",
+                        help="threads (default 0: automatic)")
+    render.set_defaults(func=render_command)
+    return parser
+
+
+# ---------------------------------------------------------------------------
+# VTK's messages
+
+
+@contextlib.contextmanager
+def captured_stderr():
+    """Sends everything written to file descriptor 2 (VTK's logger, MetaIO's
+    std::cerr, Python's stderr) to a buffer; yields a list that holds the
+    text once the block is left."""
+    text = []
+    sys.stderr.flush()
+    saved = os.dup(2)
+    with tempfile.TemporaryFile(mode="w+b") as sink:
+        os.dup2(sink.fileno(), 2)
+        try:
+            yield text
+        finally:
+            sys.stderr.flush()
+            os.dup2(saved, 2)
+            os.close(saved)
+            sink.seek(0)
+            text.append(sink.read().decode("utf-8", "replace"))
+
+
+_ANSI = re.compile(r"\x1b\[[0-9;]*m")
+_LOGURU = re.compile(r"\b(ERR|WARN|FATL)\|\s*(.*)$")
+_SOURCE = re.compile(r"^vtk\w+ \(0x[0-9a-fA-F]+\): ")
+
+
+def clean_message(message):
+    """A VTK message without its 'vtkClass (0x...): ' prefix, on one line."""
+    return " ".join(_SOURCE.sub("", message.strip()).split())
+
+
+def vtk_messages(text):
+    """[(level, message)] with level 'error' or 'warning', from VTK's logger
+    lines, its output window's blocks ('ERROR: In file, line N' then the
+    message) and MetaIO's own lines."""
+    found = []
+    lines = [_ANSI.sub("", line).rstrip() for line in text.splitlines()]
+    pending = None
+    for line in lines:
+        if pending and line.strip():
+            found.append((pending, clean_message(line)))
+            pending = None
+            continue
+        match = _LOGURU.search(line)
+        if match:
+            found.append(("warning" if match.group(1) == "WARN" else "error", clean_message(match.group(2))))
+        elif line.startswith(("ERROR: In ", "Generic Warning: In ")):
+            pending = "error"
+        elif line.startswith("Warning: In "):
+            pending = "warning"
+        elif line.startswith(("MetaImage:", "MetaObject:")):
+            found.append(("error", clean_message(line)))
+    return found
+
+
+def warn(messages):
+    """Prints each distinct message once as a ``slitlight: warning:`` line."""
+    for message in dict.fromkeys(messages):
+        print(f"{PROG}: warning: {message}", file=sys.stderr)
+
+
+def best_error(messages):
+    """The most telling error: the last one that is not the pipeline's echo."""
+    errors = [m for level, m in messages if level == "error"]
+    specific = [m for m in errors if "returned failure for request" not in m]
+    return (specific or errors or [None])[-1]
+
+
+class MessageObserver:
+    """Collects the ErrorEvent and WarningEvent messages of a VTK object, so
+    that VTK does not print them."""
+
+    def __init__(self, obj):
+        from vtkmodules.vtkCommonCore import vtkCommand
+
+        self.errors, self.warnings = [], []
+        obj.AddObserver(vtkCommand.ErrorEvent, self._on_error)
+        obj.AddObserver(vtkCommand.WarningEvent, self._on_warning)
+
+    @staticmethod
+    def _text(data):
+        lines = [line for line in str(data or "").splitlines() if line.strip()]
+        body = [line for line in lines if not line.startswith(("ERROR: In ", "Warning: In "))]
+        return clean_message(" ".join(body or lines))
+
+    def _on_error(self, obj, event, data=None):
+        self.errors.append(self._text(data))
+
+    def _on_warning(self, obj, event, data=None):
+        self.warnings.append(self._text(data))
+
+    _on_error.CallDataType = "string0"
+    _on_warning.CallDataType = "string0"
+
+
+# ---------------------------------------------------------------------------
+# Input
+
+
+_ELEMENT_BYTES = {"MET_CHAR": 1, "MET_UCHAR": 1, "MET_SHORT": 2, "MET_USHORT": 2, "MET_INT": 4,
+                  "MET_UINT": 4, "MET_FLOAT": 4, "MET_DOUBLE": 8, "MET_LONG_LONG": 8,
+                  "MET_ULONG_LONG": 8}
+
+
+def check_metaimage(path):
+    """Raises CliError when the voxel data a MetaImage header names is missing
+    or shorter than the header says (vtkMetaImageReader reads a truncated
+    file without failing)."""
+    with open(path, "rb") as f:
+        head = f.read(1 << 16)
+    fields, header_end = {}, None
+    offset = 0
+    for raw in head.splitlines(keepends=True):
+        offset += len(raw)
+        key, sep, value = raw.decode("latin-1").partition("=")
+        if sep:
+            fields[key.strip()] = value.strip()
+            if key.strip() == "ElementDataFile":
+                header_end = offset
+                break
+    data_file = fields.get("ElementDataFile")
+    if not data_file or data_file.upper() == "LIST" or "%" in data_file or " " in data_file:
+        return  # no header, or data in several files: left to the reader
+    name = os.path.basename(path)
+    if data_file.upper() == "LOCAL":
+        data_path, start = path, header_end
+    else:
+        data_path = os.path.join(os.path.dirname(path), data_file)
+        start = 0
+        if not os.path.isfile(data_path):
+            raise CliError(f"cannot read volume {path}: its data file {data_file} does not exist")
+    try:
+        header_size = int(fields.get("HeaderSize", "0"))
+    except ValueError:
+        return
+    have = os.path.getsize(data_path) - start
+    if fields.get("CompressedData", "False").lower() == "true":
+        want = fields.get("CompressedDataSize")
+        if want is None or not want.isdigit():
+            return  # the reader's own message tells
+        want = int(want)
+    else:
+        try:
+            dims = [int(v) for v in fields.get("DimSize", "").split()]
+            channels = int(fields.get("ElementNumberOfChannels", "1"))
+        except ValueError:
+            return
+        size = _ELEMENT_BYTES.get(fields.get("ElementType", ""))
+        if not dims or size is None or header_size < 0:
+            return
+        want = header_size + size * channels * math.prod(dims)
+    if have < want:
+        where = data_file if data_file.upper() != "LOCAL" else name
+        raise CliError(f"cannot read volume {path}: {where} is truncated ({have} of {want} bytes)")
+
+
+def load_input(path):
+    """The volume to render: scenes.read_volume(path) with clear messages."""
+    from . import scenes
+
+    if os.path.isfile(path) and path.lower().endswith((".mhd", ".mha")):
+        check_metaimage(path)
+    if os.path.isdir(path) and not any(os.path.isfile(os.path.join(path, n)) for n in os.listdir(path)):
+        raise CliError(f"cannot read volume {path}: the folder has no files (expected DICOM files)")
+    with captured_stderr() as text:
+        try:
+            image = scenes.read_volume(path)
+        except ValueError as e:
+            image, failure = None, e
+    messages = vtk_messages(text[0])
+    detail = best_error(messages)
+    if image is None:
+        if detail and not str(failure).startswith("no such file"):
+            raise CliError(f"cannot read volume {path}: {detail}")
+        raise CliError(str(failure))
+    if detail:
+        raise CliError(f"cannot read volume {path}: {detail}")
+    warn(m for level, m in messages if level == "warning")
+    return image
+
+
+# ---------------------------------------------------------------------------
+# Rendering
+
+
+def default_light_direction(cam, degrees=DEFAULT_LIGHT_DEGREES):
+    """A direction of travel in the slice planes: the view direction turned
+    towards the viewer's right, so that the light comes from the front left."""
+    f, p, up = cam.GetFocalPoint(), cam.GetPosition(), cam.GetViewUp()
+    dop = [f[i] - p[i] for i in range(3)]
+    n = math.sqrt(sum(c * c for c in dop))
+    dop = [c / n for c in dop]
+    right = [dop[1] * up[2] - dop[2] * up[1], dop[2] * up[0] - dop[0] * up[2],
+             dop[0] * up[1] - dop[1] * up[0]]
+    a = math.radians(degrees)
+    return tuple(math.cos(a) * dop[i] + math.sin(a) * right[i] for i in range(3))
+
+
+def render_command(args):
+    from . import scenes
+
+    out = args.output
+    folder = os.path.dirname(os.path.abspath(out))
+    if not os.path.isdir(folder):
+        raise CliError(f"cannot write {out}: no such folder {folder}")
+    if os.path.isdir(out):
+        raise CliError(f"cannot write {out}: it is a folder")
+
+    if args.input is None:
+        image = scenes.phantom()
+        window = scenes.PHANTOM_SOFT_TISSUE
+    else:
+        image = load_input(args.input)
+        window = image.GetScalarRange()
+    if args.window is not None:
+        window = tuple(args.window)
+        if not window[1] > window[0]:
+            raise CliError(f"--window: HI must be greater than LO, not {window[0]:g} {window[1]:g}")
+    elif not window[1] > window[0]:
+        window = (window[0], window[0] + 1.0)  # a constant volume
+
+    width, height = args.size
+    ren, win = scenes.make_renderer(width, height)
+    cam = scenes.look_at_volume(ren, image, args.azimuth, args.elevation, up=(0.0, 0.0, float(args.up_z_sign)))
+    if args.light_position is not None:
+        scenes.add_light(ren, position=args.light_position, intensity=args.light_intensity)
+    else:
+        direction = args.light_direction or default_light_direction(cam)
+        if not any(direction):
+            raise CliError("--light-direction must not be the zero vector")
+        scenes.add_light(ren, direction=direction, intensity=args.light_intensity)
+
+    prop, scattering = scenes.paper_property(window, args.scattering, args.shading)
+    vol, mapper = scenes.volume_actor(image, prop, scattering)
+    mapper.SetDensityWindow(*window)
+    mapper.SetShadows(1 if args.shadows else 0)
+    mapper.SetSampleDistance(args.sample_distance)
+    if args.termination is not None:
+        mapper.SetTerminationThreshold(args.termination)
+    mapper.SetNumberOfThreads(args.threads)
+
+    observer = MessageObserver(mapper)
+    with captured_stderr() as text:
+        result = mapper.RenderToImage(ren, vol)
+    others = vtk_messages(text[0])
+    if result is None:
+        reason = (observer.errors or [best_error(others)] or [None])[-1]
+        raise CliError(f"rendering failed: {reason or 'the mapper returned no image'}")
+    warn(observer.warnings + [m for level, m in others if level == "warning"])
+
+    rgba = scenes.image_to_numpy(result)
+    with captured_stderr() as text:
+        scenes.write_png(rgba, out)
+    problem = best_error(vtk_messages(text[0]))
+    if problem or not os.path.isfile(out) or os.path.getsize(out) == 0:
+        raise CliError(f"cannot write {out}: {problem or 'nothing was written'}")
+    print(f"wrote {out} ({width}x{height}) in {mapper.GetLastRenderTime():.3f} s")
+    return 0
+
+
+# ---------------------------------------------------------------------------
+
+
+def one_line(error):
+    text = " ".join(str(error).split())
+    return text or error.__class__.__name__
+
+
+def main(argv=None):
+    parser = build_parser()
+    args = parser.parse_args(argv)
+    try:
+        return args.func(args)
+    except (CliError, ValueError, RuntimeError, OSError, ImportError) as e:
+        print(f"{PROG}: error: {one_line(e)}", file=sys.stderr)
+        return 1
+    except KeyboardInterrupt:
+        print(f"{PROG}: error: interrupted", file=sys.stderr)
+        return 130
+
+
+if __name__ == "__main__":  # pragma: no cover
+    sys.exit(main())
