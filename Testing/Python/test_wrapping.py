@@ -1,0 +1,194 @@
+"""The Python wrapping of vtkSlitLightVolumeMapper and vtkSlitLightHeadPhantom."""
+import pytest
+
+from vtkmodules.vtkCommonCore import VTK_UNSIGNED_SHORT, vtkCommand
+from vtkmodules.vtkCommonDataModel import vtkPiecewiseFunction
+from vtkmodules.vtkRenderingVolume import vtkVolumeMapper
+
+
+class Messages:
+    """Records a VTK object's ErrorEvent / WarningEvent messages (and keeps
+    VTK from printing them)."""
+
+    def __init__(self, obj, event=vtkCommand.ErrorEvent):
+        self.texts = []
+        obj.AddObserver(event, self.record)
+
+    def record(self, obj, event, text=None):
+        self.texts.append(str(text))
+
+    record.CallDataType = "string0"
+
+
+@pytest.fixture
+def mapper():
+    from slitlight import vtkSlitLightVolumeMapper
+
+    return vtkSlitLightVolumeMapper()
+
+
+def test_both_classes_import_from_the_package():
+    import slitlight
+    from slitlight import vtkSlitLightHeadPhantom, vtkSlitLightVolumeMapper
+
+    assert set(slitlight.__all__) == {"vtkSlitLightVolumeMapper", "vtkSlitLightHeadPhantom"}
+    assert vtkSlitLightVolumeMapper().GetClassName() == "vtkSlitLightVolumeMapper"
+    assert vtkSlitLightHeadPhantom().GetClassName() == "vtkSlitLightHeadPhantom"
+
+
+def test_mapper_is_a_volume_mapper(mapper):
+    assert mapper.IsA("vtkVolumeMapper")
+    assert mapper.IsA("vtkAbstractVolumeMapper")
+    assert not mapper.IsA("vtkImageAlgorithm")
+    assert isinstance(mapper, vtkVolumeMapper)
+
+
+def test_defaults(mapper):
+    assert mapper.GetShadows() == 1
+    assert mapper.GetSampleDistance() == 0.0
+    assert mapper.GetTerminationThreshold() == pytest.approx(0.002)
+    assert mapper.GetLookupTableSize() == 4096
+    assert mapper.GetDensityWindow() == (0.0, 0.0)
+    assert mapper.GetScatteringFunction() is None
+    assert mapper.GetNumberOfThreads() == 0
+    assert mapper.GetLastRenderTime() == 0.0
+
+
+@pytest.mark.parametrize("name, value", [
+    ("Shadows", 0),
+    ("SampleDistance", 0.75),
+    ("TerminationThreshold", 0.01),
+    ("LookupTableSize", 256),
+    ("NumberOfThreads", 3),
+])
+def test_setter_getter_round_trip(mapper, name, value):
+    getattr(mapper, "Set" + name)(value)
+    assert getattr(mapper, "Get" + name)() == pytest.approx(value)
+
+
+def test_shadows_boolean_macros(mapper):
+    mapper.ShadowsOff()
+    assert mapper.GetShadows() == 0
+    mapper.ShadowsOn()
+    assert mapper.GetShadows() == 1
+
+
+def test_density_window_round_trip(mapper):
+    mapper.SetDensityWindow(600.0, 1400.0)
+    assert mapper.GetDensityWindow() == (600.0, 1400.0)
+    mapper.SetDensityWindow((1.5, 2.5))
+    assert mapper.GetDensityWindow() == (1.5, 2.5)
+
+
+def test_scattering_function_round_trip(mapper):
+    f = vtkPiecewiseFunction()
+    f.AddPoint(0.0, 0.2)
+    mapper.SetScatteringFunction(f)
+    assert mapper.GetScatteringFunction() is f
+    mapper.SetScatteringFunction(None)
+    assert mapper.GetScatteringFunction() is None
+
+
+@pytest.mark.parametrize("name, value, clamped", [
+    ("TerminationThreshold", 2.0, 1.0),
+    ("TerminationThreshold", -0.5, 0.0),
+    ("LookupTableSize", 1, 2),
+    ("LookupTableSize", 10 ** 6, 65536),
+    ("SampleDistance", -1.0, 0.0),
+    ("NumberOfThreads", -4, 0),
+    ("NumberOfThreads", 5000, 1024),
+])
+def test_setters_clamp(mapper, name, value, clamped):
+    getattr(mapper, "Set" + name)(value)
+    assert getattr(mapper, "Get" + name)() == clamped
+
+
+def test_print_self_shows_the_settings(mapper):
+    mapper.SetShadows(0)
+    mapper.SetLookupTableSize(300)
+    text = str(mapper)
+    assert text.startswith("vtkSlitLightVolumeMapper")
+    assert "Shadows: Off" in text
+    assert "LookupTableSize: 300" in text
+    for name in ("SampleDistance", "TerminationThreshold", "DensityWindow", "NumberOfThreads"):
+        assert name in text
+
+
+def test_render_without_input_returns_none_and_reports(mapper):
+    from slitlight import scenes
+    from vtkmodules.vtkRenderingCore import vtkVolume
+
+    errors = Messages(mapper)
+    ren, win = scenes.make_renderer(32, 32)
+    vol = vtkVolume()
+    vol.SetMapper(mapper)
+    assert mapper.RenderToImage(ren, vol) is None
+    assert len(errors.texts) == 1
+    assert "input" in errors.texts[0].lower()
+
+
+def test_render_without_renderer_returns_none_and_reports(mapper):
+    errors = Messages(mapper)
+    assert mapper.RenderToImage(None, None) is None
+    assert len(errors.texts) == 1
+
+
+def test_render_to_image_returns_a_float_rgba_image(mapper):
+    from slitlight import scenes
+
+    image = scenes.phantom(dims=(24, 24, 20), spacing=(8.0, 8.0, 8.0))
+    ren, win = scenes.make_renderer(40, 30)
+    scenes.look_at_volume(ren, image)
+    prop, _ = scenes.paper_property(scenes.PHANTOM_SOFT_TISSUE)
+    vol, _ = scenes.volume_actor(image, prop, mapper=mapper)
+    errors = Messages(mapper)
+    out = mapper.RenderToImage(ren, vol)
+    assert errors.texts == []
+    assert out is not None and out.IsA("vtkImageData")
+    assert out.GetDimensions() == (40, 30, 1)
+    rgba = out.GetPointData().GetScalars()
+    assert rgba.GetName() == "RGBA"
+    assert rgba.GetNumberOfComponents() == 4
+    assert rgba.GetDataTypeAsString() == "float"
+    assert rgba.GetRange(3)[1] > 0.0
+    assert mapper.GetLastRenderTime() > 0.0
+    assert mapper.GetLastRenderWasDirect()
+
+
+@pytest.mark.parametrize("dims", [(16, 20, 12), (7, 5, 1)])
+def test_phantom_gives_the_dimensions_set_and_unsigned_short(dims):
+    from slitlight import vtkSlitLightHeadPhantom
+
+    src = vtkSlitLightHeadPhantom()
+    src.SetDimensions(*dims)
+    src.SetSpacing(1.5, 2.0, 2.5)
+    assert src.GetDimensions() == dims
+    assert src.GetSpacing() == (1.5, 2.0, 2.5)
+    src.Update()
+    out = src.GetOutput()
+    assert out.GetDimensions() == dims
+    assert out.GetSpacing() == (1.5, 2.0, 2.5)
+    scalars = out.GetPointData().GetScalars()
+    assert scalars.GetDataType() == VTK_UNSIGNED_SHORT
+    assert scalars.GetNumberOfComponents() == 1
+    assert scalars.GetNumberOfTuples() == dims[0] * dims[1] * dims[2]
+
+
+def test_phantom_holds_a_head():
+    from slitlight import vtkSlitLightHeadPhantom
+
+    src = vtkSlitLightHeadPhantom()
+    src.Update()  # the default 128 x 128 x 113: the skull shell is a few voxels thick
+    lo, hi = src.GetOutput().GetScalarRange()
+    assert lo == 0.0  # air around the head
+    assert hi == 2400.0  # the skull
+
+
+def test_phantom_with_bad_dimensions_reports_an_error():
+    from slitlight import vtkSlitLightHeadPhantom
+
+    src = vtkSlitLightHeadPhantom()
+    errors = Messages(src)
+    src.SetDimensions(0, 4, 4)
+    src.Update()
+    assert any("Dimensions" in t for t in errors.texts)
