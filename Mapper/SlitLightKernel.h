@@ -199,6 +199,13 @@ inline glm::vec3 Emission(const Tables& tab, int idx, float incident, const Ligh
   return e;
 }
 
+/// A view ray goes on while light still reaches the viewer through it and
+/// its transmittance has not fallen below the termination threshold.
+inline bool Open(float transmittance, float threshold)
+{
+  return transmittance > 0.0f && transmittance >= threshold;
+}
+
 /// sqrt(1 + (a / b)^2), the path length per unit step along b; 1 where b = 0.
 inline double Hypot1(double a, double b)
 {
@@ -206,10 +213,10 @@ inline double Hypot1(double a, double b)
 }
 
 /// Transmittance of the light over a path of length ds through density idx.
-inline float LightTransmittance(const Tables& tab, int idx, double ds)
+inline float LightTransmittance(const Tables& tab, int idx, float ds)
 {
   const float sigma = tab.extinction[idx];
-  return sigma > 0.0f ? static_cast<float>(std::exp(-static_cast<double>(sigma) * ds)) : 1.0f;
+  return sigma > 0.0f ? std::exp(-sigma * ds) : 1.0f;
 }
 
 } // namespace detail
@@ -383,13 +390,17 @@ private:
     {
       const double b = rays.Position(r, a);
       const glm::dvec3 p = alongDepth ? this->At(base, b, a) : this->At(base, a, b);
-      const float d = plane.Density(p.x, p.y);
-      if (d >= 0.0f)
-      {
-        const double sl = rays.Slope(r);
-        rays.T[r] *=
-          detail::LightTransmittance(*tab, tab->Index(d), step * std::sqrt(1.0 + sl * sl));
-      }
+      this->AbsorbRay(rays, r, plane.Density(p.x, p.y), step);
+    }
+  }
+
+  /// Equation 2 for light ray r crossing density d (d < 0: outside).
+  void AbsorbRay(RayBundle& rays, int r, float d, double step) const
+  {
+    if (d >= 0.0f)
+    {
+      rays.T[r] *= detail::LightTransmittance(
+        *tab, tab->Index(d), static_cast<float>(step * rays.PathPerStep(r)));
     }
   }
 
@@ -437,9 +448,20 @@ private:
     Scratch& s) const
   {
     RayBundle& rays = s.rays;
+    // Light travelling along the view (a headlight): ray iLo + r runs down
+    // column r, and absorbs at the column's own sample.
+    bool aligned = false;
     if (opt.shadows)
     {
-      this->DepthRays(rays, +1, iLo, iHi, VTK_SLIT_INF);
+      aligned = !light.positional && light.direction.x == 0.0;
+      if (aligned)
+      {
+        rays.Columns(iLo * view.du, iHi - iLo + 1, view.du);
+      }
+      else
+      {
+        this->DepthRays(rays, +1, iLo, iHi, VTK_SLIT_INF);
+      }
     }
     const float term = opt.termination;
     for (int k = 0; k < nT; ++k)
@@ -448,12 +470,10 @@ private:
       bool anyOpen = false;
       for (int i = iLo; i <= iHi; ++i)
       {
-        if (s.viewT[i] <= term)
-        {
-          continue;
-        }
-        anyOpen = true;
-        if (k < s.colFirst[i] || k > s.colLast[i])
+        const bool open = detail::Open(s.viewT[i], term);
+        anyOpen = anyOpen || open;
+        // (An aligned ray lights its own column only: a closed column needs no light.)
+        if (k < s.colFirst[i] || k > s.colLast[i] || !open)
         {
           continue;
         }
@@ -465,19 +485,23 @@ private:
           continue;
         }
         const int idx = tab->Index(d);
-        const float incident = opt.shadows ? rays.Light(t, u) : 1.0f;
+        const float incident = !opt.shadows ? 1.0f : aligned ? rays.T[i - iLo] : rays.Light(t, u);
         const glm::vec3 e =
           detail::Emission<Shade>(*tab, idx, incident, light, refl, plane, view, p.x, p.y, u, t);
         s.color[3 * i] += s.viewT[i] * e.x;
         s.color[3 * i + 1] += s.viewT[i] * e.y;
         s.color[3 * i + 2] += s.viewT[i] * e.z;
         s.viewT[i] *= 1.0f - tab->viewAlpha[idx];
+        if (aligned)
+        {
+          this->AbsorbRay(rays, i - iLo, d, view.dt);
+        }
       }
       if (!anyOpen)
       {
         break; // adaptive termination: every column of the plane is opaque
       }
-      if (opt.shadows)
+      if (opt.shadows && !aligned)
       {
         this->Absorb(rays, plane, base, t, view.dt, true);
       }
@@ -508,7 +532,7 @@ private:
     const float term = opt.termination;
     for (int i = iLo; i <= iHi; ++i)
     {
-      for (int k = s.colFirst[i]; k <= s.colLast[i] && s.viewT[i] > term; ++k)
+      for (int k = s.colFirst[i]; k <= s.colLast[i] && detail::Open(s.viewT[i], term); ++k)
       {
         const size_t at = static_cast<size_t>(k) * w + i;
         const float d = s.density[at];

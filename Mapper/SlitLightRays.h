@@ -26,9 +26,11 @@ struct RayBundle
   double slope = 0.0;
   double first = 0.0, spacing = 1.0;
   int count = 0;
-  std::vector<float> T; // ABSORP_PATH1[r]
+  std::vector<float> T;           // ABSORP_PATH1[r]
+  std::vector<float> pathPerStep; // sqrt(1 + slope^2): ray r's path per unit step along a
 
   double Slope(int r) const { return diverging ? first + r * spacing : slope; }
+  float PathPerStep(int r) const { return pathPerStep[r]; }
 
   /// Where ray r crosses the line a.
   double Position(int r, double a) const
@@ -79,6 +81,18 @@ struct RayBundle
     this->Spread(sLo, sHi, step / std::max(std::abs(aFar - a0), step));
   }
 
+  /// Parallel rays along the a axis, one per column from b0, step apart.
+  void Columns(double b0, int n, double step)
+  {
+    diverging = false;
+    slope = 0.0;
+    first = b0;
+    spacing = step;
+    count = n;
+    T.assign(count, 1.0f);
+    pathPerStep.assign(count, 1.0f);
+  }
+
 private:
   /// Rays spaced `step` apart over [lo, hi] and one beyond each end, placed
   /// symmetrically about the middle (a symmetric scene stays symmetric).
@@ -89,6 +103,12 @@ private:
     first = 0.5 * (lo + hi) - half * step;
     count = 2 * half + 1;
     T.assign(count, 1.0f);
+    pathPerStep.resize(count);
+    for (int r = 0; r < count; ++r)
+    {
+      const double sl = this->Slope(r);
+      pathPerStep[r] = static_cast<float>(std::sqrt(1.0 + sl * sl));
+    }
   }
 };
 
