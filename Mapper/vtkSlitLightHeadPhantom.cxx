@@ -88,7 +88,9 @@ int vtkSlitLightHeadPhantom::RequestData(
   const double centre[3] = { 0.5 * (d[0] - 1) * this->Spacing[0],
     0.5 * (d[1] - 1) * this->Spacing[1], 0.5 * (d[2] - 1) * this->Spacing[2] };
   const double minSpacing = std::min(this->Spacing[0], std::min(this->Spacing[1], this->Spacing[2]));
-  const double edge = minSpacing * scale; // one voxel, in head coordinates
+  // Boundaries blur over about three voxels, as in CT: a sharper edge is
+  // terraced by trilinear interpolation (rings in shaded renderings).
+  const double edge = 3.0 * minSpacing * scale;
 
   vtkSMPTools::For(0, d[2], [&](vtkIdType k0, vtkIdType k1) {
     for (vtkIdType k = k0; k < k1; ++k)
@@ -110,7 +112,8 @@ int vtkSlitLightHeadPhantom::RequestData(
             const double r = std::sqrt(rx * rx + ry * ry + rz * rz);
             // Signed distance to the surface, approximately, for anti-aliasing.
             const double minAxis = std::min(e.ax, std::min(e.ay, e.az));
-            const double coverage = std::min(std::max((1.0 - r) * minAxis / edge + 0.5, 0.0), 1.0);
+            const double x01 = std::min(std::max((1.0 - r) * minAxis / edge + 0.5, 0.0), 1.0);
+            const double coverage = x01 * x01 * (3.0 - 2.0 * x01); // smooth at both ends
             v += (e.value - v) * coverage;
           }
           p[i + static_cast<vtkIdType>(d[0]) * (j + static_cast<vtkIdType>(d[1]) * k)] =

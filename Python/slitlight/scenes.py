@@ -38,6 +38,10 @@ PHANTOM_SOFT_TISSUE = (700.0, 1300.0)
 PHANTOM_BONE = (1500.0, 2500.0)
 
 
+#: f_s = C rises from 0 over this fraction of the window (see paper_property).
+SCATTERING_RAMP = 0.1
+
+
 def data_file(name):
     """Path of a file in the shared data folder, or None when it is absent."""
     path = os.path.join(DATA_DIR, name)
@@ -119,8 +123,10 @@ def paper_property(window, scattering=None, shade=True, opacity_unit=None, linea
     """The paper's transfer functions over a density window.
 
     Absorption f_a(d) = d (a ramp from 0 at the window's low end to 1 at its
-    high end). scattering=C gives f_s(d) = C for d > 0 (returned separately
-    for the mapper); colour is white. Phong: Diffuse 0.8, Specular 0.3,
+    high end). scattering=C gives f_s(d) = C (returned separately for the
+    mapper), rising from 0 over the window's lowest SCATTERING_RAMP: a jump
+    of f_s at the window's edge would draw every sample step of the surface
+    as a ring. Colour is white. Phong: Diffuse 0.8, Specular 0.3,
     power 20, Ambient 0 as in the paper.
     """
     lo, hi = window
@@ -145,9 +151,8 @@ def paper_property(window, scattering=None, shade=True, opacity_unit=None, linea
     fs = None
     if scattering is not None:
         fs = vtkPiecewiseFunction()
-        step = (hi - lo) * 1e-6
         fs.AddPoint(lo, 0.0)
-        fs.AddPoint(lo + step, float(scattering))
+        fs.AddPoint(lo + SCATTERING_RAMP * (hi - lo), float(scattering))
         fs.AddPoint(hi, float(scattering))
     return prop, fs
 

@@ -152,7 +152,9 @@ int TestSlitLightScenes(int argc, char* argv[])
   vtkNew<vtkPiecewiseFunction> scattering;
   const double fs = 0.06;
   scattering->AddPoint(scene.window[0], 0.0);
-  scattering->AddPoint(scene.window[0] + 0.05 * (scene.window[1] - scene.window[0]), fs);
+  // f_s rises over the window's lowest tenth: a jump would draw every
+  // sample step of a surface as a ring (as scenes.py does).
+  scattering->AddPoint(scene.window[0] + 0.1 * (scene.window[1] - scene.window[0]), fs);
   scattering->AddPoint(scene.window[1], fs);
   vtkNew<vtkVolumeProperty> property;
   property->SetScalarOpacity(absorption);
