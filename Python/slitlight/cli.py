@@ -9,12 +9,12 @@ a non-zero exit status; VTK's own messages are caught and never printed as
 they are.
 """
 import argparse
-import contextlib
 import math
 import os
-import re
 import sys
-import tempfile
+import warnings
+
+from .reading import VolumeWarning, best_error, caught_messages, warnings_of
 
 PROG = "slitlight"
 
@@ -154,61 +154,7 @@ def build_parser():
 
 
 # ---------------------------------------------------------------------------
-# VTK's messages
-
-
-@contextlib.contextmanager
-def captured_stderr():
-    """Sends everything written to file descriptor 2 (VTK's logger, MetaIO's
-    std::cerr, Python's stderr) to a buffer; yields a list that holds the
-    text once the block is left."""
-    text = []
-    sys.stderr.flush()
-    saved = os.dup(2)
-    with tempfile.TemporaryFile(mode="w+b") as sink:
-        os.dup2(sink.fileno(), 2)
-        try:
-            yield text
-        finally:
-            sys.stderr.flush()
-            os.dup2(saved, 2)
-            os.close(saved)
-            sink.seek(0)
-            text.append(sink.read().decode("utf-8", "replace"))
-
-
-_ANSI = re.compile(r"\x1b\[[0-9;]*m")
-_LOGURU = re.compile(r"\b(ERR|WARN|FATL)\|\s*(.*)$")
-_SOURCE = re.compile(r"^vtk\w+ \(0x[0-9a-fA-F]+\): ")
-
-
-def clean_message(message):
-    """A VTK message without its 'vtkClass (0x...): ' prefix, on one line."""
-    return " ".join(_SOURCE.sub("", message.strip()).split())
-
-
-def vtk_messages(text):
-    """[(level, message)] with level 'error' or 'warning', from VTK's logger
-    lines, its output window's blocks ('ERROR: In file, line N' then the
-    message) and MetaIO's own lines."""
-    found = []
-    lines = [_ANSI.sub("", line).rstrip() for line in text.splitlines()]
-    pending = None
-    for line in lines:
-        if pending and line.strip():
-            found.append((pending, clean_message(line)))
-            pending = None
-            continue
-        match = _LOGURU.search(line)
-        if match:
-            found.append(("warning" if match.group(1) == "WARN" else "error", clean_message(match.group(2))))
-        elif line.startswith(("ERROR: In ", "Generic Warning: In ")):
-            pending = "error"
-        elif line.startswith("Warning: In "):
-            pending = "warning"
-        elif line.startswith(("MetaImage:", "MetaObject:")):
-            found.append(("error", clean_message(line)))
-    return found
+# Input
 
 
 def warn(messages):
@@ -217,123 +163,18 @@ def warn(messages):
         print(f"{PROG}: warning: {message}", file=sys.stderr)
 
 
-def best_error(messages):
-    """The most telling error: the last one that is not the pipeline's echo."""
-    errors = [m for level, m in messages if level == "error"]
-    specific = [m for m in errors if "returned failure for request" not in m]
-    return (specific or errors or [None])[-1]
-
-
-class MessageObserver:
-    """Collects the ErrorEvent and WarningEvent messages of a VTK object, so
-    that VTK does not print them."""
-
-    def __init__(self, obj):
-        from vtkmodules.vtkCommonCore import vtkCommand
-
-        self.errors, self.warnings = [], []
-        obj.AddObserver(vtkCommand.ErrorEvent, self._on_error)
-        obj.AddObserver(vtkCommand.WarningEvent, self._on_warning)
-
-    @staticmethod
-    def _text(data):
-        lines = [line for line in str(data or "").splitlines() if line.strip()]
-        body = [line for line in lines if not line.startswith(("ERROR: In ", "Warning: In "))]
-        return clean_message(" ".join(body or lines))
-
-    def _on_error(self, obj, event, data=None):
-        self.errors.append(self._text(data))
-
-    def _on_warning(self, obj, event, data=None):
-        self.warnings.append(self._text(data))
-
-    _on_error.CallDataType = "string0"
-    _on_warning.CallDataType = "string0"
-
-
-# ---------------------------------------------------------------------------
-# Input
-
-
-_ELEMENT_BYTES = {"MET_CHAR": 1, "MET_UCHAR": 1, "MET_SHORT": 2, "MET_USHORT": 2, "MET_INT": 4,
-                  "MET_UINT": 4, "MET_FLOAT": 4, "MET_DOUBLE": 8, "MET_LONG_LONG": 8,
-                  "MET_ULONG_LONG": 8}
-
-
-def check_metaimage(path):
-    """Raises CliError when the voxel data a MetaImage header names is missing
-    or shorter than the header says (vtkMetaImageReader reads a truncated
-    file without failing)."""
-    with open(path, "rb") as f:
-        head = f.read(1 << 16)
-    fields, header_end = {}, None
-    offset = 0
-    for raw in head.splitlines(keepends=True):
-        offset += len(raw)
-        key, sep, value = raw.decode("latin-1").partition("=")
-        if sep:
-            fields[key.strip()] = value.strip()
-            if key.strip() == "ElementDataFile":
-                header_end = offset
-                break
-    data_file = fields.get("ElementDataFile")
-    if not data_file or data_file.upper() == "LIST" or "%" in data_file or " " in data_file:
-        return  # no header, or data in several files: left to the reader
-    name = os.path.basename(path)
-    if data_file.upper() == "LOCAL":
-        data_path, start = path, header_end
-    else:
-        data_path = os.path.join(os.path.dirname(path), data_file)
-        start = 0
-        if not os.path.isfile(data_path):
-            raise CliError(f"cannot read volume {path}: its data file {data_file} does not exist")
-    try:
-        header_size = int(fields.get("HeaderSize", "0"))
-    except ValueError:
-        return
-    have = os.path.getsize(data_path) - start
-    if fields.get("CompressedData", "False").lower() == "true":
-        want = fields.get("CompressedDataSize")
-        if want is None or not want.isdigit():
-            return  # the reader's own message tells
-        want = int(want)
-    else:
-        try:
-            dims = [int(v) for v in fields.get("DimSize", "").split()]
-            channels = int(fields.get("ElementNumberOfChannels", "1"))
-        except ValueError:
-            return
-        size = _ELEMENT_BYTES.get(fields.get("ElementType", ""))
-        if not dims or size is None or header_size < 0:
-            return
-        want = header_size + size * channels * math.prod(dims)
-    if have < want:
-        where = data_file if data_file.upper() != "LOCAL" else name
-        raise CliError(f"cannot read volume {path}: {where} is truncated ({have} of {want} bytes)")
-
-
 def load_input(path):
-    """The volume to render: scenes.read_volume(path) with clear messages."""
+    """The volume to render: scenes.read_volume(path), its ValueError as the
+    error line and its warnings as ``slitlight: warning:`` lines."""
     from . import scenes
 
-    if os.path.isfile(path) and path.lower().endswith((".mhd", ".mha")):
-        check_metaimage(path)
-    if os.path.isdir(path) and not any(os.path.isfile(os.path.join(path, n)) for n in os.listdir(path)):
-        raise CliError(f"cannot read volume {path}: the folder has no files (expected DICOM files)")
-    with captured_stderr() as text:
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", VolumeWarning)
         try:
             image = scenes.read_volume(path)
         except ValueError as e:
-            image, failure = None, e
-    messages = vtk_messages(text[0])
-    detail = best_error(messages)
-    if image is None:
-        if detail and not str(failure).startswith("no such file"):
-            raise CliError(f"cannot read volume {path}: {detail}")
-        raise CliError(str(failure))
-    if detail:
-        raise CliError(f"cannot read volume {path}: {detail}")
-    warn(m for level, m in messages if level == "warning")
+            raise CliError(str(e)) from None
+    warn(one_line(w.message) for w in caught)
     return image
 
 
@@ -397,19 +238,17 @@ def render_command(args):
         mapper.SetTerminationThreshold(args.termination)
     mapper.SetNumberOfThreads(args.threads)
 
-    observer = MessageObserver(mapper)
-    with captured_stderr() as text:
+    with caught_messages(mapper) as messages:
         result = mapper.RenderToImage(ren, vol)
-    others = vtk_messages(text[0])
     if result is None:
-        reason = (observer.errors or [best_error(others)] or [None])[-1]
+        reason = best_error(messages)
         raise CliError(f"rendering failed: {reason or 'the mapper returned no image'}")
-    warn(observer.warnings + [m for level, m in others if level == "warning"])
+    warn(warnings_of(messages))
 
     rgba = scenes.image_to_numpy(result)
-    with captured_stderr() as text:
+    with caught_messages() as messages:
         scenes.write_png(rgba, out)
-    problem = best_error(vtk_messages(text[0]))
+    problem = best_error(messages)
     if problem or not os.path.isfile(out) or os.path.getsize(out) == 0:
         raise CliError(f"cannot write {out}: {problem or 'nothing was written'}")
     print(f"wrote {out} ({width}x{height}) in {mapper.GetLastRenderTime():.3f} s")

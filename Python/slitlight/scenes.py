@@ -5,6 +5,7 @@ perpendicular to the slice axis (the paper's views) and a light.
 """
 import math
 import os
+import warnings
 
 from vtkmodules.vtkCommonCore import vtkObject
 from vtkmodules.vtkCommonDataModel import vtkPiecewiseFunction
@@ -17,6 +18,7 @@ from vtkmodules.vtkRenderingCore import (
     vtkVolumeProperty,
 )
 
+from . import reading
 from .vtkSlitLight import vtkSlitLightHeadPhantom, vtkSlitLightVolumeMapper
 
 #: Where the project's real test data lives (never copied into the project).
@@ -60,19 +62,26 @@ def phantom(dims=(128, 128, 113), spacing=(2.0, 2.0, 2.0)):
 def read_volume(path):
     """Reads a MetaImage (.mhd/.mha), NIfTI (.nii/.nii.gz) file or a DICOM folder.
 
-    Raises ValueError with one clear line when it cannot.
+    Raises ValueError with one clear line when it cannot: a missing file, an
+    unknown format, a MetaImage whose voxel data is missing or truncated, a
+    folder without DICOM files, or whatever the reader itself reports. VTK
+    and MetaIO print nothing; what a reader warns about a volume it did read
+    is issued as a reading.VolumeWarning.
     """
+    path = os.fspath(path)
     if not os.path.exists(path):
-        raise ValueError(f"no such file or folder: {path}")
+        raise ValueError(f"cannot read volume {path}: no such file or folder")
     lower = path.lower()
     if os.path.isdir(path):
         from vtkmodules.vtkIOImage import vtkDICOMImageReader
 
+        reading.check_dicom_folder(path)
         reader = vtkDICOMImageReader()
         reader.SetDirectoryName(path)
     elif lower.endswith((".mhd", ".mha")):
         from vtkmodules.vtkIOImage import vtkMetaImageReader
 
+        reading.check_metaimage(path)
         reader = vtkMetaImageReader()
         reader.SetFileName(path)
     elif lower.endswith((".nii", ".nii.gz")):
@@ -81,42 +90,17 @@ def read_volume(path):
         reader = vtkNIFTIImageReader()
         reader.SetFileName(path)
     else:
-        raise ValueError(f"unknown volume format (want .mhd, .mha, .nii, .nii.gz or a DICOM folder): {path}")
-    errors = _ErrorCatcher()
-    with errors:
+        raise ValueError(f"cannot read volume {path}: unknown format "
+                         "(want .mhd, .mha, .nii, .nii.gz or a DICOM folder)")
+    with reading.caught_messages(reader) as messages:
         reader.Update()
     image = reader.GetOutput()
-    scalars = image.GetPointData().GetScalars() if image is not None else None
-    dims = image.GetDimensions() if image is not None else (0, 0, 0)
-    if errors.messages or scalars is None or min(dims) < 1 or scalars.GetNumberOfTuples() != dims[0] * dims[1] * dims[2]:
-        detail = errors.messages[0] if errors.messages else "no voxels read"
+    detail = reading.best_error(messages) or reading.voxel_problem(image)
+    if detail:
         raise ValueError(f"cannot read volume {path}: {detail}")
+    for message in reading.warnings_of(messages):
+        warnings.warn(message, reading.VolumeWarning, stacklevel=2)
     return image
-
-
-class _ErrorCatcher:
-    """Collects VTK error messages while active instead of printing them."""
-
-    def __init__(self):
-        self.messages = []
-
-    def __enter__(self):
-        from vtkmodules.vtkCommonCore import vtkCommand, vtkOutputWindow, vtkStringOutputWindow
-
-        self._previous = vtkOutputWindow.GetInstance()
-        self._sink = vtkStringOutputWindow()
-        vtkOutputWindow.SetInstance(self._sink)
-        return self
-
-    def __exit__(self, *exc):
-        from vtkmodules.vtkCommonCore import vtkOutputWindow
-
-        text = self._sink.GetOutput()
-        vtkOutputWindow.SetInstance(self._previous)
-        for line in text.splitlines():
-            if "ERROR" in line or "rror" in line:
-                self.messages.append(line.strip())
-        return False
 
 
 def paper_property(window, scattering=None, shade=True, opacity_unit=None, linear_absorption=True):
