@@ -43,6 +43,7 @@ struct Tables
   std::vector<float> extinction;  // -ln(1 - f_a) per world unit, for light paths of any length
   std::vector<float> scattering;  // rgb: f_s for one view step
   std::vector<float> reflectance; // rgb: f_a * colour, the weight of the Phong terms
+  std::vector<unsigned char> empty; // 1: the density neither absorbs nor returns light
 
   int Index(float d) const { return static_cast<int>(d * (this->size - 1) + 0.5f); }
 };
@@ -388,6 +389,10 @@ private:
   {
     for (int r = 0; r < rays.count; ++r)
     {
+      if (rays.T[r] <= 0.0f)
+      {
+        continue; // fully absorbed already: stays dark
+      }
       const double b = rays.Position(r, a);
       const glm::dvec3 p = alongDepth ? this->At(base, b, a) : this->At(base, a, b);
       this->AbsorbRay(rays, r, plane.Density(p.x, p.y), step);
@@ -471,7 +476,7 @@ private:
       for (int i = iLo; i <= iHi; ++i)
       {
         const bool open = detail::Open(s.viewT[i], term);
-        anyOpen = anyOpen || open;
+        anyOpen = anyOpen || (open && k <= s.colLast[i]); // a column past the volume is done
         // (An aligned ray lights its own column only: a closed column needs no light.)
         if (k < s.colFirst[i] || k > s.colLast[i] || !open)
         {
@@ -485,6 +490,10 @@ private:
           continue;
         }
         const int idx = tab->Index(d);
+        if (tab->empty[idx])
+        {
+          continue; // empty space: nothing absorbed, scattered or reflected
+        }
         const float incident = !opt.shadows ? 1.0f : aligned ? rays.T[i - iLo] : rays.Light(t, u);
         const glm::vec3 e =
           detail::Emission<Shade>(*tab, idx, incident, light, refl, plane, view, p.x, p.y, u, t);
@@ -541,6 +550,10 @@ private:
           continue;
         }
         const int idx = tab->Index(d);
+        if (tab->empty[idx])
+        {
+          continue;
+        }
         const double t = view.tMin + k * view.dt;
         const glm::dvec3 p = this->At(base, i * view.du, t);
         const glm::vec3 e = detail::Emission<Shade>(

@@ -19,6 +19,7 @@ void BuildTables(vtkVolumeProperty* property, vtkPiecewiseFunction* scattering, 
   tab.extinction.assign(n, 0.0f);
   tab.scattering.assign(3 * n, 0.0f);
   tab.reflectance.assign(3 * n, 0.0f);
+  tab.empty.assign(n, 0);
 
   vtkPiecewiseFunction* opacity = property->GetScalarOpacity(0);
   const bool grey = property->GetColorChannels(0) == 1;
@@ -58,6 +59,9 @@ void BuildTables(vtkVolumeProperty* property, vtkPiecewiseFunction* scattering, 
       tab.scattering[3 * i + c] =
         static_cast<float>(scattering ? fs * exponent : aView * colour);
     }
+    const float* sc = &tab.scattering[3 * i];
+    tab.empty[i] = tab.viewAlpha[i] == 0.0f && tab.extinction[i] == 0.0f && sc[0] == 0.0f &&
+      sc[1] == 0.0f && sc[2] == 0.0f;
   }
 }
 }
