@@ -44,6 +44,8 @@ struct Tables
   std::vector<float> scattering;  // rgb: f_s for one view step
   std::vector<float> reflectance; // rgb: f_a * colour, the weight of the Phong terms
   std::vector<unsigned char> empty; // 1: the density neither absorbs nor returns light
+  std::vector<float> opacity;     // f_a per ScalarOpacityUnitDistance (uncorrected)
+  std::vector<float> color;       // rgb: c
 
   int Index(float d) const { return static_cast<int>(d * (this->size - 1) + 0.5f); }
 };
@@ -79,8 +81,20 @@ struct View
   glm::dmat3 gradientToView{ 1.0 }; // index gradient -> (u, t, up) world gradient
 };
 
+/// How samples along a view ray combine. Composite is the paper's model;
+/// the others project the densities without light (as VTK's blend modes).
+enum class Blend
+{
+  Composite,
+  Maximum,
+  Minimum,
+  Average,
+  Additive
+};
+
 struct Options
 {
+  Blend blend = Blend::Composite;
   bool shadows = true;        // absorption of the incident light (ABSORP_PATH1)
   bool shade = false;         // Phong reflection
   float termination = 0.0f;   // a column stops when its transmittance falls below this
@@ -354,6 +368,11 @@ private:
     }
     s.viewT.assign(w, 1.0f);
     s.color.assign(3 * static_cast<size_t>(w), 0.0f);
+    if (opt.blend != Blend::Composite)
+    {
+      this->Project(plane, base, iLo, iHi, out, s);
+      return;
+    }
     const bool single = this->SinglePass(iLo, iHi);
     if (opt.shade)
     {
@@ -443,6 +462,70 @@ private:
     sLo = std::max(sLo, -maxSlope);
     sHi = std::min(sHi, maxSlope);
     rays.Diverging(tL, uL, sLo, std::max(sHi, sLo), aFar, view.du);
+  }
+
+  /// Maximum, minimum or average density along each view ray, mapped
+  /// through the transfer functions; or the additive sum of the emission.
+  void Project(const detail::Plane& plane, const glm::dvec3& base, int iLo, int iHi, float* out,
+    Scratch& s) const
+  {
+    for (int i = iLo; i <= iHi; ++i)
+    {
+      double acc = opt.blend == Blend::Minimum ? 2.0 : opt.blend == Blend::Maximum ? -1.0 : 0.0;
+      glm::dvec3 sum(0.0);
+      double alphaSum = 0.0;
+      int n = 0;
+      for (int k = s.colFirst[i]; k <= s.colLast[i]; ++k)
+      {
+        const glm::dvec3 p = this->At(base, i * view.du, view.tMin + k * view.dt);
+        const float d = plane.Density(p.x, p.y);
+        if (d < 0.0f)
+        {
+          continue;
+        }
+        ++n;
+        switch (opt.blend)
+        {
+          case Blend::Maximum:
+            acc = std::max(acc, static_cast<double>(d));
+            break;
+          case Blend::Minimum:
+            acc = std::min(acc, static_cast<double>(d));
+            break;
+          case Blend::Average:
+            acc += d;
+            break;
+          default:
+          {
+            const int idx = tab->Index(d);
+            sum += glm::dvec3(tab->scattering[3 * idx], tab->scattering[3 * idx + 1],
+              tab->scattering[3 * idx + 2]);
+            alphaSum += tab->viewAlpha[idx];
+          }
+        }
+      }
+      float* px = out + 4 * static_cast<size_t>(i);
+      if (n == 0)
+      {
+        continue;
+      }
+      if (opt.blend == Blend::Additive)
+      {
+        px[0] = static_cast<float>(sum.x);
+        px[1] = static_cast<float>(sum.y);
+        px[2] = static_cast<float>(sum.z);
+        px[3] = static_cast<float>(std::min(alphaSum, 1.0));
+        continue;
+      }
+      const double d = opt.blend == Blend::Average ? acc / n : acc;
+      const int idx = tab->Index(static_cast<float>(d));
+      const float a = tab->opacity[idx];
+      for (int c = 0; c < 3; ++c)
+      {
+        px[c] = a * tab->color[3 * idx + c]; // unlit, as VTK's projections
+      }
+      px[3] = a;
+    }
   }
 
   /// Section 3.3: one front-to-back pass over the plane, line of voxels by

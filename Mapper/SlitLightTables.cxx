@@ -20,6 +20,8 @@ void BuildTables(vtkVolumeProperty* property, vtkPiecewiseFunction* scattering, 
   tab.scattering.assign(3 * n, 0.0f);
   tab.reflectance.assign(3 * n, 0.0f);
   tab.empty.assign(n, 0);
+  tab.opacity.assign(n, 0.0f);
+  tab.color.assign(3 * n, 0.0f);
 
   vtkPiecewiseFunction* opacity = property->GetScalarOpacity(0);
   const bool grey = property->GetColorChannels(0) == 1;
@@ -40,6 +42,7 @@ void BuildTables(vtkVolumeProperty* property, vtkPiecewiseFunction* scattering, 
     // VTK's opacity correction: the opacity of a step of length `step`.
     const double aView = 1.0 - std::pow(1.0 - a, exponent);
     tab.viewAlpha[i] = static_cast<float>(aView);
+    tab.opacity[i] = static_cast<float>(a);
     tab.extinction[i] = a < 1.0 ? static_cast<float>(-std::log1p(-a) / unit)
                                 : std::numeric_limits<float>::infinity();
     double rgb[3];
@@ -56,6 +59,7 @@ void BuildTables(vtkVolumeProperty* property, vtkPiecewiseFunction* scattering, 
     {
       const double colour = std::isfinite(rgb[c]) ? std::min(std::max(rgb[c], 0.0), 1.0) : 0.0;
       tab.reflectance[3 * i + c] = static_cast<float>(aView * colour);
+      tab.color[3 * i + c] = static_cast<float>(colour);
       tab.scattering[3 * i + c] =
         static_cast<float>(scattering ? fs * exponent : aView * colour);
     }

@@ -47,11 +47,11 @@ struct Prepared
   vtkMTimeType builtFrom = 0; // the modification time of what it was built from
 };
 
-/// Runs fn(begin, end) over [0, n) with vtkSMPTools, on `threads` threads (0: default).
+/// Runs fn(b, e) over [first, last) with vtkSMPTools, on `threads` threads (0: default).
 template <typename Fn>
-void ParallelFor(int threads, vtkIdType n, vtkIdType grain, Fn&& fn)
+void ParallelFor(int threads, vtkIdType first, vtkIdType last, vtkIdType grain, Fn&& fn)
 {
-  auto run = [&]() { vtkSMPTools::For(0, n, grain, fn); };
+  auto run = [&]() { vtkSMPTools::For(first, last, grain, fn); };
   if (threads > 0)
   {
     vtkSMPTools::LocalScope(vtkSMPTools::Config{ threads }, run);
@@ -65,7 +65,7 @@ void ParallelFor(int threads, vtkIdType n, vtkIdType grain, Fn&& fn)
 void ComputeGradients(Prepared& v, int threads)
 {
   v.gradient.resize(3 * v.density.size());
-  ParallelFor(threads, v.dims[2], 1, [&](vtkIdType b, vtkIdType e) {
+  ParallelFor(threads, 0, v.dims[2], 1, [&](vtkIdType b, vtkIdType e) {
     slitlight::CentralDifferences(v.density.data(), v.dims, v.gradient.data(), static_cast<int>(b),
       static_cast<int>(e));
   });
@@ -135,7 +135,7 @@ void Normalize(vtkDataArray* scalars, const double window[2], int threads, std::
   const T* p = static_cast<const T*>(scalars->GetVoidPointer(0));
   const int stride = scalars->GetNumberOfComponents();
   out.resize(n);
-  ParallelFor(threads, n, 65536, [&](vtkIdType b, vtkIdType e) {
+  ParallelFor(threads, 0, n, 65536, [&](vtkIdType b, vtkIdType e) {
     slitlight::NormalizeDensity(p, n, stride, window[0], window[1], out.data(), b, e);
   });
 }
@@ -201,6 +201,30 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderToImage(vtkRenderer* ren, vtkVolum
     return nullptr;
   }
   vtkVolumeProperty* property = vol->GetProperty();
+  slitlight::Blend blend;
+  switch (this->BlendMode)
+  {
+    case vtkVolumeMapper::COMPOSITE_BLEND:
+      blend = slitlight::Blend::Composite;
+      break;
+    case vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND:
+      blend = slitlight::Blend::Maximum;
+      break;
+    case vtkVolumeMapper::MINIMUM_INTENSITY_BLEND:
+      blend = slitlight::Blend::Minimum;
+      break;
+    case vtkVolumeMapper::AVERAGE_INTENSITY_BLEND:
+      blend = slitlight::Blend::Average;
+      break;
+    case vtkVolumeMapper::ADDITIVE_BLEND:
+      blend = slitlight::Blend::Additive;
+      break;
+    default:
+      vtkErrorMacro("Blend mode " << this->BlendMode
+                                  << " is not supported: use composite (0), maximum (1), minimum (2), "
+                                     "average (3) or additive (4).");
+      return nullptr;
+  }
 
   // Section 3.1: densities mapped linearly onto [0, 1] over the window.
   double window[2] = { this->DensityWindow[0], this->DensityWindow[1] };
@@ -344,6 +368,7 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderToImage(vtkRenderer* ren, vtkVolum
   kernel.refl.diffuse = static_cast<float>(property->GetDiffuse(0));
   kernel.refl.specular = static_cast<float>(property->GetSpecular(0));
   kernel.refl.power = static_cast<float>(property->GetSpecularPower(0));
+  kernel.opt.blend = blend;
   kernel.opt.shadows = this->Shadows != 0;
   kernel.opt.shade = shade;
   kernel.opt.termination = static_cast<float>(this->TerminationThreshold);
@@ -357,10 +382,26 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderToImage(vtkRenderer* ren, vtkVolum
   rgba->SetNumberOfTuples(static_cast<vtkIdType>(width) * height);
   this->Image->GetPointData()->SetScalars(rgba);
 
+  // Rows in chunks, so that progress is reported and an abort is seen
+  // between them (VTK's events are raised from this thread only).
   RowFunctor rows;
   rows.renderer = &kernel;
   rows.rgba = rgba->GetPointer(0);
-  ParallelFor(this->NumberOfThreads, height, 1, rows);
+  std::fill(rows.rgba, rows.rgba + 4 * static_cast<size_t>(width) * height, 0.0f);
+  this->InvokeEvent(vtkCommand::StartEvent, nullptr);
+  const int chunks = std::min(height, 16);
+  vtkRenderWindow* renWin = ren->GetRenderWindow();
+  this->LastRenderAborted = false;
+  for (int c = 0; c < chunks && !this->LastRenderAborted; ++c)
+  {
+    const int first = static_cast<int>(static_cast<long long>(height) * c / chunks);
+    const int last = static_cast<int>(static_cast<long long>(height) * (c + 1) / chunks);
+    ParallelFor(this->NumberOfThreads, first, last, 1, rows);
+    double progress = static_cast<double>(last) / height;
+    this->InvokeEvent(vtkCommand::ProgressEvent, &progress);
+    this->LastRenderAborted = renWin && c + 1 < chunks && renWin->CheckAbortStatus();
+  }
+  this->InvokeEvent(vtkCommand::EndEvent, nullptr);
 
   // No output ever holds NaN or Inf.
   float* px = rgba->GetPointer(0);
@@ -452,7 +493,7 @@ void vtkSlitLightVolumeMapper::Internals::Reslice(
 void vtkSlitLightVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
 {
   vtkImageData* image = this->RenderToImage(ren, vol);
-  if (!image)
+  if (!image || this->LastRenderAborted)
   {
     return;
   }
@@ -508,4 +549,5 @@ void vtkSlitLightVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
   os << indent << "LastRenderWasDirect: " << this->LastRenderWasDirect << "\n";
   os << indent << "LastRenderTime: " << this->LastRenderTime << "\n";
+  os << indent << "LastRenderAborted: " << this->LastRenderAborted << "\n";
 }

@@ -30,7 +30,14 @@
  *   position; directional lights are projected onto the slice planes.
  *
  * RenderToImage() renders without any OpenGL context; Render() draws the
- * same image into the render window.
+ * same image into the render window. Both raise StartEvent, ProgressEvent
+ * (call data: the fraction done, a double) and EndEvent, and stop early when
+ * the render window's CheckAbortStatus() says so.
+ *
+ * Blend modes: composite (the paper's model), maximum, minimum and average
+ * intensity (the density along the ray mapped through the transfer
+ * functions, unlit) and additive (the sum of opacity x colour, unlit);
+ * the others are refused with an error.
  *
  * @sa vtkFixedPointVolumeRayCastMapper vtkImageReslice
  */
@@ -141,6 +148,12 @@ public:
    */
   vtkGetMacro(LastRenderTime, double);
 
+  /**
+   * True when the render window's CheckAbortStatus() stopped the last
+   * render; rows not reached are black and Render() draws nothing.
+   */
+  vtkGetMacro(LastRenderAborted, bool);
+
   void ReleaseGraphicsResources(vtkWindow*) override;
 
 protected:
@@ -156,6 +169,7 @@ protected:
   int NumberOfThreads = 0;
   bool LastRenderWasDirect = true;
   double LastRenderTime = 0.0;
+  bool LastRenderAborted = false;
   bool WarnedPerspective = false;
   bool WarnedDirectionalOffPlane = false;
 

@@ -1,0 +1,103 @@
+"""What a VTK user relies on when swapping this mapper in: events, aborts,
+blend modes."""
+import numpy as np
+import pytest
+from vtkmodules.vtkCommonCore import vtkCommand
+
+from slhelpers import Scene, step_property, volume_from_array
+from test_bad_input import Errors
+
+
+def ramp_volume():
+    """Density rising along y (the view direction) from 0.1 to 0.9, constant across."""
+    y = np.linspace(0.1, 0.9, 17, dtype=np.float32)
+    return volume_from_array(np.broadcast_to(y[None, :, None], (8, 17, 16)).copy())
+
+
+def linear_property(max_opacity=0.5):
+    prop = step_property()
+    o = prop.GetScalarOpacity()
+    o.RemoveAllPoints()
+    o.AddPoint(0.0, 0.0)
+    o.AddPoint(1.0, max_opacity)
+    c = prop.GetRGBTransferFunction()
+    c.RemoveAllPoints()
+    c.AddRGBPoint(0.0, 0.0, 0.0, 1.0)
+    c.AddRGBPoint(1.0, 1.0, 0.0, 0.0)
+    return prop
+
+
+def scene(**kw):
+    s = Scene(ramp_volume(), linear_property(), 32, 16, **kw)
+    s.mapper.SetDensityWindow(0.0, 1.0)
+    return s
+
+
+def test_start_progress_end_events():
+    s = scene()
+    seen = []
+    for ev in ("StartEvent", "ProgressEvent", "EndEvent"):
+        s.mapper.AddObserver(ev, lambda o, e: seen.append((e, o.GetProgress() if hasattr(o, "GetProgress") else None)))
+    fractions = []
+
+    def on_progress(caller, event, data=None):
+        fractions.append(data)
+
+    on_progress.CallDataType = 11  # VTK_DOUBLE
+    s.mapper.AddObserver(vtkCommand.ProgressEvent, on_progress)
+    s.render()
+    names = [e for e, _ in seen]
+    assert names[0] == "StartEvent" and names[-1] == "EndEvent"
+    assert names.count("StartEvent") == 1 and names.count("EndEvent") == 1
+    assert names.count("ProgressEvent") >= 2
+    assert fractions == sorted(fractions) and fractions[-1] == pytest.approx(1.0)
+    assert all(0.0 < f <= 1.0 for f in fractions)
+
+
+def test_abort_stops_the_render():
+    s = scene()
+    full = s.render()
+    assert not s.mapper.GetLastRenderAborted()
+    # What an AbortCheckEvent observer does (VTK asks it at most 5 times a second).
+    s.win.SetAbortRender(1)
+    part = s.render()
+    s.win.SetAbortRender(0)
+    assert s.mapper.GetLastRenderAborted()
+    assert np.count_nonzero(part) < np.count_nonzero(full)
+    # The rows rendered before the abort equal the full image's.
+    done = np.any(part != 0, axis=(1, 2))
+    np.testing.assert_array_equal(part[done], full[done])
+
+
+@pytest.mark.parametrize("mode, expected_density", [("Maximum", 0.9), ("Minimum", 0.1), ("Average", 0.5)])
+def test_projection_blend_modes_map_the_ray_statistic_through_the_transfer_functions(mode, expected_density):
+    s = scene()
+    getattr(s.mapper, f"SetBlendModeTo{mode}Intensity")()
+    img = s.render()
+    px = img[8, 16]
+    a = 0.5 * expected_density
+    assert px[3] == pytest.approx(a, abs=2e-3)
+    assert px[0] == pytest.approx(a * expected_density, abs=2e-3)  # red = d
+    assert px[2] == pytest.approx(a * (1 - expected_density), abs=2e-3)  # blue = 1 - d
+
+
+def test_additive_blend_sums_the_emission():
+    s = scene()
+    s.mapper.SetBlendModeToAdditive()
+    add = s.render()[8, 16]
+    s.mapper.SetBlendModeToComposite()
+    s.mapper.ShadowsOff()
+    comp = s.render()[8, 16]
+    # Without absorption the sum is larger than the composite.
+    assert add[0] > comp[0] > 0.0
+    y = np.linspace(0.1, 0.9, 17)
+    a = 1 - (1 - 0.5 * y)  # unit step, unit opacity distance: a = opacity
+    assert add[0] == pytest.approx(float(np.sum(a * y)), rel=2e-3)
+
+
+def test_unsupported_blend_mode_is_refused_with_an_error():
+    s = scene()
+    errors = Errors(s.mapper)
+    s.mapper.SetBlendModeToIsoSurface()
+    assert s.mapper.RenderToImage(s.ren, s.vol) is None
+    assert len(errors.messages) == 1 and "not supported" in errors.messages[0]
