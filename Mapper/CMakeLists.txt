@@ -3,6 +3,8 @@ set(classes
   vtkSlitLightHeadPhantom)
 set(private_headers
   SlitLightKernel.h
+  SlitLightRays.h
+  SlitLightRegion.h
   SlitLightVolumePrep.h
   SlitLightGeometry.h
   SlitLightTables.h)

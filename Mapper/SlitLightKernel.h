@@ -13,6 +13,7 @@
 #define SlitLightKernel_h
 
 #include "SlitLightRays.h"
+#include "SlitLightRegion.h"
 
 #include <glm/glm.hpp>
 
@@ -32,6 +33,7 @@ struct Volume
   const float* density = nullptr;  // x fastest, then y, then z
   const float* gradient = nullptr; // 3 per voxel, d(density)/d(index); null when unshaded
   int dims[3] = { 0, 0, 0 };
+  Region region;                   // what cropping and clipping leave
 };
 
 /// Look-up tables over the normalized density (section 3.3: "the use of
@@ -124,6 +126,7 @@ struct Plane
   const Volume* vol = nullptr;
   int k0 = 0, k1 = 0;
   float f = 0.0f;
+  double z = 0.0; // index z of the plane
 
   /// Density at in-plane index (x, y), or -1 outside the volume.
   float Density(double x, double y) const
@@ -133,6 +136,10 @@ struct Plane
     if (!(x >= -eps && y >= -eps && x <= nx - 1 + eps && y <= ny - 1 + eps))
     {
       return -1.0f;
+    }
+    if (vol->region.active && !vol->region.Visible(x, y, z))
+    {
+      return -1.0f; // cropped or clipped away: absent
     }
     x = std::min(std::max(x, 0.0), nx - 1.0);
     y = std::min(std::max(y, 0.0), ny - 1.0);
@@ -299,6 +306,7 @@ private:
     plane.k0 = std::min(static_cast<int>(zc), std::max(nz - 2, 0));
     plane.k1 = std::min(plane.k0 + 1, nz - 1);
     plane.f = static_cast<float>(zc - plane.k0);
+    plane.z = zc;
     return true;
   }
 

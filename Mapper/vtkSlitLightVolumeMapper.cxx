@@ -18,6 +18,8 @@
 #include "vtkNew.h"
 #include "vtkObjectFactory.h"
 #include "vtkPiecewiseFunction.h"
+#include "vtkPlane.h"
+#include "vtkPlaneCollection.h"
 #include "vtkPointData.h"
 #include "vtkRayCastImageDisplayHelper.h"
 #include "vtkRenderWindow.h"
@@ -44,6 +46,7 @@ struct Prepared
   std::vector<float> density, gradient;
   int dims[3] = { 0, 0, 0 };
   double indexToWorld[16];
+  double toSource[16] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1 }; // index -> input index
   vtkMTimeType builtFrom = 0; // the modification time of what it was built from
 };
 
@@ -359,6 +362,10 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderToImage(vtkRenderer* ren, vtkVolum
   kernel.light.ambient = kernel.light.color * static_cast<float>(property->GetAmbient(0));
 
   slitlight::Volume kv;
+  if (!this->SetUpRegion(input, volume->toSource, kv.region))
+  {
+    return nullptr;
+  }
   kv.density = volume->density.data();
   kv.gradient = shade ? volume->gradient.data() : nullptr;
   std::copy(volume->dims, volume->dims + 3, kv.dims);
@@ -465,6 +472,7 @@ void vtkSlitLightVolumeMapper::Internals::Reslice(
   worldToIn->Invert();
   vtkNew<vtkMatrix4x4> axesMatrix;
   vtkMatrix4x4::Multiply4x4(worldToIn, outToWorld, axesMatrix);
+  std::copy(&axesMatrix->Element[0][0], &axesMatrix->Element[0][0] + 16, dst.toSource);
 
   vtkNew<vtkImageData> in;
   in->SetDimensions(src.dims);
@@ -488,6 +496,62 @@ void vtkSlitLightVolumeMapper::Internals::Reslice(
   const float* op = static_cast<const float*>(out->GetVoidPointer(0));
   dst.density.assign(op, op + out->GetNumberOfTuples());
   dst.gradient.clear();
+}
+
+bool vtkSlitLightVolumeMapper::SetUpRegion(
+  vtkImageData* input, const double toSource[16], slitlight::Region& region)
+{
+  vtkPlaneCollection* planes = this->ClippingPlanes;
+  const int clipCount = planes ? planes->GetNumberOfItems() : 0;
+  if (clipCount > 6)
+  {
+    vtkErrorMacro("At most 6 clipping planes are supported, not " << clipCount << ".");
+    return false;
+  }
+  region = slitlight::Region();
+  region.active = this->Cropping || clipCount > 0;
+  for (int r = 0; r < 3; ++r)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      region.toSource[c][r] = toSource[4 * r + c];
+    }
+    region.toSourceOffset[r] = toSource[4 * r + 3];
+  }
+  double origin[3], spacing[3];
+  input->GetOrigin(origin);
+  input->GetSpacing(spacing);
+  if (this->Cropping)
+  {
+    // Cropping planes are in the data's coordinates, as for VTK's mappers.
+    region.cropping = true;
+    region.flags = this->CroppingRegionFlags;
+    for (int a = 0; a < 3; ++a)
+    {
+      double lo = (this->CroppingRegionPlanes[2 * a] - origin[a]) / spacing[a];
+      double hi = (this->CroppingRegionPlanes[2 * a + 1] - origin[a]) / spacing[a];
+      region.planes[2 * a] = std::min(lo, hi);
+      region.planes[2 * a + 1] = std::max(lo, hi);
+    }
+  }
+  // Clipping planes are in world coordinates: keep n.(x - o) >= 0, written
+  // in the input's index coordinates q (x = M q + t).
+  const double* m = this->Impl->source.indexToWorld;
+  for (int c = 0; c < clipCount; ++c)
+  {
+    vtkPlane* plane = planes->GetItem(c);
+    double n[3], o[3];
+    plane->GetNormal(n);
+    plane->GetOrigin(o);
+    glm::dvec4& eq = region.clip[c];
+    for (int a = 0; a < 3; ++a)
+    {
+      eq[a] = n[0] * m[a] + n[1] * m[4 + a] + n[2] * m[8 + a];
+    }
+    eq.w = n[0] * (m[3] - o[0]) + n[1] * (m[7] - o[1]) + n[2] * (m[11] - o[2]);
+  }
+  region.clipCount = clipCount;
+  return true;
 }
 
 void vtkSlitLightVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)

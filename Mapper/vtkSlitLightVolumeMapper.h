@@ -52,6 +52,10 @@
 class vtkImageData;
 class vtkPiecewiseFunction;
 class vtkRayCastImageDisplayHelper;
+namespace slitlight
+{
+struct Region;
+}
 
 class VTKSLITLIGHT_EXPORT vtkSlitLightVolumeMapper : public vtkVolumeMapper
 {
@@ -172,6 +176,9 @@ protected:
   bool LastRenderAborted = false;
   bool WarnedPerspective = false;
   bool WarnedDirectionalOffPlane = false;
+
+  /// Cropping and clipping planes in the rendered volume's index space.
+  bool SetUpRegion(vtkImageData* input, const double toSource[16], slitlight::Region& region);
 
   vtkImageData* Image = nullptr;
   vtkRayCastImageDisplayHelper* DisplayHelper = nullptr;

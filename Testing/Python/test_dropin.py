@@ -101,3 +101,77 @@ def test_unsupported_blend_mode_is_refused_with_an_error():
     s.mapper.SetBlendModeToIsoSurface()
     assert s.mapper.RenderToImage(s.ren, s.vol) is None
     assert len(errors.messages) == 1 and "not supported" in errors.messages[0]
+
+
+def cube_scene(n=24, opacity=0.3, width=48):
+    a = np.ones((n, n, n), np.float32)
+    s = Scene(volume_from_array(a), step_property(threshold=0.5, opacity=opacity), width, width)
+    return s
+
+
+def columns_with_alpha(img, row):
+    return np.nonzero(img[row, :, 3] > 1e-4)[0]
+
+
+def test_cropping_to_the_subvolume_shows_only_the_subvolume():
+    s = cube_scene()
+    s.mapper.CroppingOn()
+    s.mapper.SetCroppingRegionPlanes(8.0, 15.0, 0.0, 23.0, 6.0, 17.0)
+    s.mapper.SetCroppingRegionFlagsToSubVolume()
+    img = s.render()
+    cols = columns_with_alpha(img, 24)
+    xs = [s.pixel_x(i) for i in cols]
+    assert min(xs) >= 8.0 - 0.5 and max(xs) <= 15.0 + 0.5
+    rows = np.nonzero(img[:, 24, 3] > 1e-4)[0]  # column 24: x = 12
+    zs = [s.pixel_z(j) for j in rows]
+    assert min(zs) >= 6.0 - 0.5 and max(zs) <= 17.0 + 0.5
+
+
+def test_inverted_subvolume_cropping_makes_a_hole_seen_through():
+    s = cube_scene(opacity=0.2)
+    full = s.render()
+    s.mapper.CroppingOn()
+    s.mapper.SetCroppingRegionPlanes(8.0, 15.0, -1.0, 24.0, 8.0, 15.0)  # a tunnel along y
+    s.mapper.SetCroppingRegionFlags(0x7FFDFFF)  # VTK_CROP_INVERTED_SUBVOLUME
+    img = s.render()
+    centre = (24, 24)
+    assert img[centre + (3,)] < 1e-6  # through the tunnel: nothing
+    assert img[24, 4, 3] == pytest.approx(full[24, 4, 3], rel=1e-6)  # beside it: unchanged
+
+
+def test_cropped_voxels_cast_no_shadow():
+    from test_physics import directional, shadow_scene
+
+    s = shadow_scene()
+    directional(s.ren, (0.34, 0.94, 0.0))
+    shadowed = s.render()[3, :, 0]
+    assert shadowed[34] < 0.05
+    # Crop the block away (keep y >= 20): the plate is lit everywhere.
+    s.mapper.CroppingOn()
+    s.mapper.SetCroppingRegionPlanes(-1.0, 100.0, 20.0, 100.0, -1.0, 100.0)
+    s.mapper.SetCroppingRegionFlagsToSubVolume()
+    lit = s.render()[3, :, 0]
+    assert lit[34] > 0.9 and np.all(lit[5:60] > 0.9)
+
+
+@pytest.mark.parametrize("elevation", [0.0, 30.0])
+def test_a_clipping_plane_removes_the_half_space_behind_its_normal(elevation):
+    from vtkmodules.vtkCommonDataModel import vtkPlane
+
+    s = cube_scene()
+    if elevation:
+        s.cam.Elevation(elevation)
+        s.cam.OrthogonalizeViewUp()
+    full = s.render()
+    plane = vtkPlane()
+    plane.SetOrigin(11.5, 0.0, 0.0)
+    plane.SetNormal(1.0, 0.0, 0.0)  # keep x >= 11.5
+    s.mapper.AddClippingPlane(plane)
+    img = s.render()
+    assert s.mapper.GetLastRenderWasDirect() == (elevation == 0.0)
+    cols = columns_with_alpha(img, 24)
+    assert min(s.pixel_x(i) for i in cols) >= 11.5 - 0.75
+    # The kept half is as before, the other half gone.
+    keep = [i for i in range(48) if s.pixel_x(i) > 13]
+    np.testing.assert_allclose(img[24, keep, 3], full[24, keep, 3], atol=0.02)
+    assert (img[..., 3] > 1e-4).sum() < 0.6 * (full[..., 3] > 1e-4).sum()

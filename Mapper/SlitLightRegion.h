@@ -1,0 +1,55 @@
+// SlitLightRegion.h: the part of the volume that is rendered, as VTK's
+// cropping (27 regions) and clipping planes define it. A voxel outside it
+// is absent: it neither shows nor absorbs light, so it casts no shadow.
+#ifndef SlitLightRegion_h
+#define SlitLightRegion_h
+
+#include <glm/glm.hpp>
+
+namespace slitlight
+{
+
+struct Region
+{
+  bool active = false; // false: the whole volume
+  // Rendered index -> source index (the input's), identity unless resliced.
+  glm::dmat3 toSource{ 1.0 };
+  glm::dvec3 toSourceOffset{ 0.0 };
+  // Cropping: two planes per source index axis, and the 27 region flags
+  // (bit x + 3 y + 9 z, each 0 below the first plane, 1 between, 2 above).
+  bool cropping = false;
+  double planes[6] = { 0, 0, 0, 0, 0, 0 };
+  int flags = 0;
+  // Clipping planes in source index space: visible where dot(n, q) + d >= 0.
+  int clipCount = 0;
+  glm::dvec4 clip[6];
+
+  bool Visible(double x, double y, double z) const
+  {
+    const glm::dvec3 q = toSource * glm::dvec3(x, y, z) + toSourceOffset;
+    if (cropping)
+    {
+      int region = 0, scale = 1;
+      for (int a = 0; a < 3; ++a, scale *= 3)
+      {
+        region += scale * (q[a] < planes[2 * a] ? 0 : q[a] <= planes[2 * a + 1] ? 1 : 2);
+      }
+      if (!((flags >> region) & 1))
+      {
+        return false;
+      }
+    }
+    for (int c = 0; c < clipCount; ++c)
+    {
+      if (glm::dot(glm::dvec3(clip[c]), q) + clip[c].w < 0.0)
+      {
+        return false;
+      }
+    }
+    return true;
+  }
+};
+
+} // namespace slitlight
+
+#endif
