@@ -56,6 +56,7 @@ ImageFrame CameraFrame(vtkCamera* cam, int width, int height)
   f.right = r / f.du;
   f.up = u / f.dv;
   f.dop = glm::normalize(d);
+  f.depthLength = glm::length(d);
   return f;
 }
 

@@ -19,6 +19,7 @@ struct ImageFrame
   glm::dvec3 corner{ 0.0 }; // pixel (0, 0) centre on the near plane
   glm::dvec3 right{ 1, 0, 0 }, up{ 0, 0, 1 }, dop{ 0, 1, 0 }; // unit vectors
   double du = 1.0, dv = 1.0; // world size of a pixel
+  double depthLength = 0.0;  // world distance from the near to the far plane
 };
 
 /// The frame of a parallel-projection camera for an image of width x height.

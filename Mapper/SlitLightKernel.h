@@ -81,6 +81,10 @@ struct View
   double du = 1.0;             // world width of a column
   double tMin = 0.0, tMax = 0.0, dt = 1.0;
   glm::dmat3 gradientToView{ 1.0 }; // index gradient -> (u, t, up) world gradient
+  // Opaque geometry: view rays stop at t = stopDepth[j * width + i] *
+  // depthLength (a depth buffer, 0 at the near plane, 1 at the far one).
+  const float* stopDepth = nullptr;
+  double depthLength = 0.0;
 };
 
 /// How samples along a view ray combine. Composite is the paper's model;
@@ -364,6 +368,13 @@ private:
     for (int i = 0; i < w; ++i)
     {
       this->ColumnRange(base, i, nT, s.colFirst[i], s.colLast[i]);
+      if (view.stopDepth)
+      {
+        // Samples at or behind an opaque surface are hidden.
+        const double tStop = view.stopDepth[static_cast<size_t>(j) * w + i] * view.depthLength;
+        const int last = static_cast<int>(std::ceil((tStop - view.tMin) / view.dt)) - 1;
+        s.colLast[i] = std::min(s.colLast[i], last);
+      }
       if (s.colFirst[i] <= s.colLast[i])
       {
         iLo = std::min(iLo, i);

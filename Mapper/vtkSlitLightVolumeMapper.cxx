@@ -146,6 +146,12 @@ void Normalize(vtkDataArray* scalars, const double window[2], int threads, std::
 
 vtkImageData* vtkSlitLightVolumeMapper::RenderToImage(vtkRenderer* ren, vtkVolume* vol)
 {
+  return this->RenderImage(ren, vol, nullptr);
+}
+
+vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
+  vtkRenderer* ren, vtkVolume* vol, const float* depth)
+{
   vtkNew<vtkTimerLog> timer;
   timer->StartTimer();
   if (!ren || !vol)
@@ -372,6 +378,11 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderToImage(vtkRenderer* ren, vtkVolum
   kernel.vol = &kv;
   kernel.tab = &impl.tables;
   kernel.view = view;
+  if (depth && parallel->GetParallelProjection() && cam->GetParallelProjection())
+  {
+    kernel.view.stopDepth = depth;
+    kernel.view.depthLength = frame.depthLength;
+  }
   kernel.refl.diffuse = static_cast<float>(property->GetDiffuse(0));
   kernel.refl.specular = static_cast<float>(property->GetSpecular(0));
   kernel.refl.power = static_cast<float>(property->GetSpecularPower(0));
@@ -556,7 +567,24 @@ bool vtkSlitLightVolumeMapper::SetUpRegion(
 
 void vtkSlitLightVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
 {
-  vtkImageData* image = this->RenderToImage(ren, vol);
+  // Opaque geometry is drawn before volumes: its depth stops the view rays,
+  // so the image holds only what lies in front of it and goes on top.
+  std::vector<float> depth;
+  vtkRenderWindow* renWin = ren->GetRenderWindow();
+  const bool intermix = this->IntermixIntersectingGeometry && renWin &&
+    ren->GetActiveCamera()->GetParallelProjection();
+  if (intermix)
+  {
+    const int* size = ren->GetSize();
+    const int* origin = ren->GetOrigin();
+    if (size[0] > 0 && size[1] > 0)
+    {
+      depth.resize(static_cast<size_t>(size[0]) * size[1]);
+      renWin->GetZbufferData(
+        origin[0], origin[1], origin[0] + size[0] - 1, origin[1] + size[1] - 1, depth.data());
+    }
+  }
+  vtkImageData* image = this->RenderImage(ren, vol, depth.empty() ? nullptr : depth.data());
   if (!image || this->LastRenderAborted)
   {
     return;
@@ -597,7 +625,10 @@ void vtkSlitLightVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   }
   int size[2] = { tw, th };
   int origin[2] = { 0, 0 };
-  this->DisplayHelper->RenderTexture(vol, ren, size, size, size, origin, -1.0f, tex);
+  // With intermixing the image goes in front of everything (depth just
+  // past the near plane); otherwise at the volume's centre, as VTK does.
+  const float requestedDepth = depth.empty() ? -1.0f : 1e-6f;
+  this->DisplayHelper->RenderTexture(vol, ren, size, size, size, origin, requestedDepth, tex);
 }
 
 void vtkSlitLightVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
@@ -611,6 +642,7 @@ void vtkSlitLightVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
      << "\n";
   os << indent << "ScatteringFunction: " << this->ScatteringFunction << "\n";
   os << indent << "NumberOfThreads: " << this->NumberOfThreads << "\n";
+  os << indent << "IntermixIntersectingGeometry: " << this->IntermixIntersectingGeometry << "\n";
   os << indent << "LastRenderWasDirect: " << this->LastRenderWasDirect << "\n";
   os << indent << "LastRenderTime: " << this->LastRenderTime << "\n";
   os << indent << "LastRenderAborted: " << this->LastRenderAborted << "\n";

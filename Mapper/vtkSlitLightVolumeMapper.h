@@ -135,6 +135,20 @@ public:
 
   ///@{
   /**
+   * Intermix opaque geometry (default on), as vtkFixedPointVolumeRayCastMapper
+   * does: in Render(), view rays stop at the surfaces already in the depth
+   * buffer, so geometry in front hides the volume and the volume hides
+   * geometry behind it. Light rays are not blocked by polygons (no shadows
+   * of geometry on the volume). Parallel projection only; RenderToImage()
+   * has no depth buffer and renders the volume alone.
+   */
+  vtkSetClampMacro(IntermixIntersectingGeometry, vtkTypeBool, 0, 1);
+  vtkGetMacro(IntermixIntersectingGeometry, vtkTypeBool);
+  vtkBooleanMacro(IntermixIntersectingGeometry, vtkTypeBool);
+  ///@}
+
+  ///@{
+  /**
    * Threads for the slice planes; 0 (the default) uses vtkSMPTools' default.
    */
   vtkSetClampMacro(NumberOfThreads, int, 0, 1024);
@@ -171,11 +185,16 @@ protected:
   double DensityWindow[2] = { 0.0, 0.0 };
   vtkPiecewiseFunction* ScatteringFunction = nullptr;
   int NumberOfThreads = 0;
+  vtkTypeBool IntermixIntersectingGeometry = 1;
   bool LastRenderWasDirect = true;
   double LastRenderTime = 0.0;
   bool LastRenderAborted = false;
   bool WarnedPerspective = false;
   bool WarnedDirectionalOffPlane = false;
+
+  /// The image, with view rays stopped at depth (a depth buffer of the
+  /// renderer's size, or nullptr).
+  vtkImageData* RenderImage(vtkRenderer* ren, vtkVolume* vol, const float* depth);
 
   /// Cropping and clipping planes in the rendered volume's index space.
   bool SetUpRegion(vtkImageData* input, const double toSource[16], slitlight::Region& region);

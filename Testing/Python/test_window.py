@@ -112,3 +112,63 @@ def test_unshaded_unshadowed_image_matches_the_fixed_point_mapper(azimuth):
     wrongs = [np.roll(ours, 3, axis=1)] + ([ours[:, ::-1]] if azimuth else [])
     for wrong in wrongs:
         assert np.sqrt(np.mean((wrong - theirs)[inner].astype(float) ** 2)) > 2.0
+
+
+@pytest.mark.parametrize("azimuth", [0.0, 180.0])
+def test_opaque_plane_through_the_volume_is_intermixed(azimuth):
+    # A semi-transparent cube cut by an opaque polygon at y = 11.5, seen from
+    # the front and from the back. Where the polygon is, the window must show
+    # the near half of the volume composited over the polygon; elsewhere the
+    # whole volume.
+    from vtkmodules.vtkFiltersSources import vtkPlaneSource
+    from vtkmodules.vtkRenderingCore import vtkActor, vtkPolyDataMapper
+
+    from slhelpers import Scene, step_property, volume_from_array
+
+    s = Scene(volume_from_array(np.ones((24, 24, 24), np.float32)), step_property(threshold=0.5, opacity=0.05), 64, 64)
+    s.mapper.SetDensityWindow(0.0, 1.0)
+    s.cam.Azimuth(azimuth)
+    s.win.SetMultiSamples(0)  # polygon edges cover whole pixels or none
+    plate = vtkPlaneSource()
+    # x from -4 to 12, z from 4 to 20 (edges off the pixel centres, which
+    # lie on whole numbers): covers part of the cube.
+    plate.SetOrigin(-4.25, 11.5, 4.25)
+    plate.SetPoint1(12.25, 11.5, 4.25)
+    plate.SetPoint2(-4.25, 11.5, 20.25)
+    pm = vtkPolyDataMapper()
+    pm.SetInputConnection(plate.GetOutputPort())
+    actor = vtkActor()
+    actor.SetMapper(pm)
+    actor.GetProperty().SetColor(0.2, 0.8, 0.3)
+    actor.GetProperty().LightingOff()
+    s.ren.AddActor(actor)
+    _keep.append(s)
+    # The polygon alone, then with the volume.
+    s.vol.VisibilityOff()
+    s.win.Render()
+    plate_only = window_pixels(s.win)
+    s.vol.VisibilityOn()
+    s.win.Render()
+    both = window_pixels(s.win)
+    full = s.render()  # headless: the whole volume
+    # The near half only: crop at the polygon.
+    s.mapper.CroppingOn()
+    near = (-1.0, 11.5) if azimuth == 0.0 else (11.5, 24.0)
+    s.mapper.SetCroppingRegionPlanes(-1.0, 24.0, near[0], near[1], -1.0, 24.0)
+    s.mapper.SetCroppingRegionFlagsToSubVolume()
+    half = s.render()
+    covered = np.any(plate_only > 0, axis=-1)
+    assert 0.05 * covered.size < covered.sum() < 0.6 * covered.size
+    expected = np.where(
+        covered[..., None],
+        half[..., :3] + (1 - half[..., 3:]) * plate_only / 255.0,
+        full[..., :3],
+    )
+    expected8 = np.clip(np.rint(expected * 255), 0, 255)
+    diff = np.abs(both - expected8)
+    assert diff.max() <= 2, diff.max()
+    # The test can fail: without intermixing the polygon's pixels differ.
+    s.mapper.CroppingOff()
+    s.mapper.IntermixIntersectingGeometryOff()
+    s.win.Render()
+    assert np.abs(window_pixels(s.win) - expected8).max() > 10
