@@ -5,6 +5,7 @@ set(private_headers
   SlitLightKernel.h
   SlitLightRays.h
   SlitLightRegion.h
+  SlitLightImage.h
   SlitLightVolumePrep.h
   SlitLightGeometry.h
   SlitLightTables.h)

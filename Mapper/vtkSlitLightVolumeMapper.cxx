@@ -1,6 +1,7 @@
 #include "vtkSlitLightVolumeMapper.h"
 
 #include "SlitLightGeometry.h"
+#include "SlitLightImage.h"
 #include "SlitLightKernel.h"
 #include "SlitLightTables.h"
 #include "SlitLightVolumePrep.h"
@@ -97,10 +98,13 @@ struct vtkSlitLightVolumeMapper::Internals
   std::array<double, 16> reslicedSourceMatrix{};
   vtkMTimeType reslicedFrom = 0;
   vtkDataArray* scalarsUsed = nullptr;
+  int componentUsed = 0;
   double windowUsed[2] = { 0.0, 0.0 };
   bool gradientsWanted = false;
   slitlight::Tables tables;
   std::vector<unsigned char> texture; // what Render() draws
+  std::vector<float> coarse;          // the computed pixels at an image sample distance > 1
+  std::vector<float> depth;           // the depth buffer at the computed pixels
 
   void Reslice(const slitlight::ImageFrame& frame, double spacing, int threads);
 };
@@ -132,10 +136,11 @@ void vtkSlitLightVolumeMapper::ReleaseGraphicsResources(vtkWindow* win)
 namespace
 {
 template <typename T>
-void Normalize(vtkDataArray* scalars, const double window[2], int threads, std::vector<float>& out)
+void Normalize(vtkDataArray* scalars, int component, const double window[2], int threads,
+  std::vector<float>& out)
 {
   const vtkIdType n = scalars->GetNumberOfTuples();
-  const T* p = static_cast<const T*>(scalars->GetVoidPointer(0));
+  const T* p = static_cast<const T*>(scalars->GetVoidPointer(0)) + component;
   const int stride = scalars->GetNumberOfComponents();
   out.resize(n);
   ParallelFor(threads, 0, n, 65536, [&](vtkIdType b, vtkIdType e) {
@@ -180,23 +185,12 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
     vtkErrorMacro("The input image is empty.");
     return nullptr;
   }
-  int cellFlag = 0;
-  vtkDataArray* scalars = this->GetScalars(
-    input, this->ScalarMode, this->ArrayAccessMode, this->ArrayId, this->ArrayName, cellFlag);
+  int component = 0;
+  int sampleDims[3];
+  bool cells = false;
+  vtkDataArray* scalars = this->SelectScalars(input, vol->GetProperty(), component, sampleDims, cells);
   if (!scalars)
   {
-    vtkErrorMacro("The input has no scalars to render.");
-    return nullptr;
-  }
-  if (cellFlag)
-  {
-    vtkErrorMacro("Cell scalars are not supported yet: use point scalars.");
-    return nullptr;
-  }
-  if (scalars->GetNumberOfComponents() != 1)
-  {
-    vtkErrorMacro("The scalars have " << scalars->GetNumberOfComponents()
-                                      << " components; only single-component scalars are supported.");
     return nullptr;
   }
   vtkWindow* win = ren->GetVTKWindow();
@@ -239,7 +233,7 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
   double window[2] = { this->DensityWindow[0], this->DensityWindow[1] };
   if (!(window[1] > window[0]))
   {
-    scalars->GetFiniteRange(window, 0);
+    scalars->GetFiniteRange(window, component);
     if (!(window[0] <= window[1]))
     {
       window[0] = window[1] = 0.0;
@@ -247,21 +241,23 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
   }
   Internals& impl = *this->Impl;
   const bool shade = property->GetShade(0) != 0;
-  if (impl.scalarsUsed != scalars || impl.windowUsed[0] != window[0] ||
+  if (impl.scalarsUsed != scalars || impl.componentUsed != component || impl.windowUsed[0] != window[0] ||
     impl.windowUsed[1] != window[1] || impl.source.builtFrom < scalars->GetMTime() ||
     impl.source.builtFrom < input->GetMTime())
   {
     switch (scalars->GetDataType())
     {
-      vtkTemplateMacro(Normalize<VTK_TT>(scalars, window, this->NumberOfThreads, impl.source.density));
+      vtkTemplateMacro(
+        Normalize<VTK_TT>(scalars, component, window, this->NumberOfThreads, impl.source.density));
       default:
         vtkErrorMacro("Unsupported scalar type " << scalars->GetDataTypeAsString() << ".");
         return nullptr;
     }
     impl.source.gradient.clear();
-    std::copy(dims, dims + 3, impl.source.dims);
+    std::copy(sampleDims, sampleDims + 3, impl.source.dims);
     impl.source.builtFrom = std::max(scalars->GetMTime(), input->GetMTime());
     impl.scalarsUsed = scalars;
+    impl.componentUsed = component;
     impl.windowUsed[0] = window[0];
     impl.windowUsed[1] = window[1];
     impl.reslicedFrom = 0;
@@ -283,11 +279,21 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
     parallel->SetParallelScale(
       cam->GetDistance() * std::tan(vtkMath::RadiansFromDegrees(cam->GetViewAngle()) / 2.0));
   }
-  const slitlight::ImageFrame frame = slitlight::CameraFrame(parallel, width, height);
+  // (computed below, at the image sample distance)
 
   // Index -> world: the volume's matrix times the image's index -> physical.
   vtkNew<vtkMatrix4x4> indexToWorld;
   vtkMatrix4x4::Multiply4x4(vol->GetMatrix(), input->GetIndexToPhysicalMatrix(), indexToWorld);
+  if (cells)
+  {
+    // Cell scalars are samples at the cell centres: half a voxel in.
+    vtkNew<vtkMatrix4x4> half;
+    for (int a = 0; a < 3; ++a)
+    {
+      half->SetElement(a, 3, dims[a] > 1 ? 0.5 : 0.0);
+    }
+    vtkMatrix4x4::Multiply4x4(indexToWorld, half, indexToWorld);
+  }
   std::copy(&indexToWorld->Element[0][0], &indexToWorld->Element[0][0] + 16, impl.source.indexToWorld);
 
   double minSpacing = VTK_DOUBLE_MAX;
@@ -296,7 +302,7 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
     const double len = std::sqrt(indexToWorld->GetElement(0, a) * indexToWorld->GetElement(0, a) +
       indexToWorld->GetElement(1, a) * indexToWorld->GetElement(1, a) +
       indexToWorld->GetElement(2, a) * indexToWorld->GetElement(2, a));
-    if (dims[a] > 1 && len > 0.0)
+    if (sampleDims[a] > 1 && len > 0.0)
     {
       minSpacing = std::min(minSpacing, len);
     }
@@ -305,11 +311,45 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
   {
     minSpacing = 1.0;
   }
-  const double step = this->SampleDistance > 0.0 ? this->SampleDistance : minSpacing;
+  double step = this->SampleDistance > 0.0 ? this->SampleDistance : minSpacing;
 
+  // Level of detail: an interactive render (allocated time below a second)
+  // takes InteractiveSampleDistance and computes fewer pixels; a still
+  // render is full quality.
+  const double allocated = vol->GetAllocatedRenderTime();
+  const bool interactive = allocated < 1.0;
+  double imageStep = this->ImageSampleDistance;
+  if (interactive)
+  {
+    step = this->InteractiveSampleDistance > 0.0 ? this->InteractiveSampleDistance : 2.0 * step;
+    if (this->AutoAdjustSampleDistances)
+    {
+      // Scale the pixel spacing by the root of the time ratio of the last frame.
+      const double previous = this->LastInteractive ? this->LastImageSampleDistance : 2.0;
+      const double ratio = this->LastInteractive && allocated > 0.0 && this->LastRenderTime > 0.0
+        ? std::sqrt(this->LastRenderTime / allocated)
+        : 1.0;
+      imageStep = previous * ratio;
+    }
+  }
+  else if (this->AutoAdjustSampleDistances)
+  {
+    imageStep = this->MinimumImageSampleDistance;
+  }
+  imageStep = std::min(std::max(imageStep, this->MinimumImageSampleDistance),
+    this->MaximumImageSampleDistance);
+  imageStep = std::max(imageStep, 1.0);
+  this->LastInteractive = interactive;
+  this->LastImageSampleDistance = imageStep;
+  this->LastSampleDistance = step;
+  const int cw = std::max(1, static_cast<int>(std::ceil(width / imageStep - 1e-9)));
+  const int ch = std::max(1, static_cast<int>(std::ceil(height / imageStep - 1e-9)));
+
+  const slitlight::ImageFrame frame = slitlight::CameraFrame(parallel, cw, ch);
   slitlight::View view;
   Prepared* volume = &impl.source;
-  this->LastRenderWasDirect = slitlight::PlaneView(frame, impl.source.indexToWorld, dims, step, view);
+  this->LastRenderWasDirect =
+    slitlight::PlaneView(frame, impl.source.indexToWorld, impl.source.dims, step, view);
   if (!this->LastRenderWasDirect)
   {
     // The paper's remedy for other views: rotate the volume first.
@@ -378,9 +418,20 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
   kernel.vol = &kv;
   kernel.tab = &impl.tables;
   kernel.view = view;
-  if (depth && parallel->GetParallelProjection() && cam->GetParallelProjection())
+  if (depth && cam->GetParallelProjection())
   {
-    kernel.view.stopDepth = depth;
+    // The depth at each computed pixel's centre.
+    impl.depth.resize(static_cast<size_t>(cw) * ch);
+    for (int j = 0; j < ch; ++j)
+    {
+      const int y = std::min(height - 1, static_cast<int>((j + 0.5) * height / ch));
+      for (int i = 0; i < cw; ++i)
+      {
+        const int x = std::min(width - 1, static_cast<int>((i + 0.5) * width / cw));
+        impl.depth[static_cast<size_t>(j) * cw + i] = depth[static_cast<size_t>(y) * width + x];
+      }
+    }
+    kernel.view.stopDepth = impl.depth.data();
     kernel.view.depthLength = frame.depthLength;
   }
   kernel.refl.diffuse = static_cast<float>(property->GetDiffuse(0));
@@ -402,22 +453,28 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
 
   // Rows in chunks, so that progress is reported and an abort is seen
   // between them (VTK's events are raised from this thread only).
+  const bool fullSize = cw == width && ch == height;
+  impl.coarse.resize(fullSize ? 0 : 4 * static_cast<size_t>(cw) * ch);
   RowFunctor rows;
   rows.renderer = &kernel;
-  rows.rgba = rgba->GetPointer(0);
-  std::fill(rows.rgba, rows.rgba + 4 * static_cast<size_t>(width) * height, 0.0f);
+  rows.rgba = fullSize ? rgba->GetPointer(0) : impl.coarse.data();
+  std::fill(rows.rgba, rows.rgba + 4 * static_cast<size_t>(cw) * ch, 0.0f);
   this->InvokeEvent(vtkCommand::StartEvent, nullptr);
-  const int chunks = std::min(height, 16);
+  const int chunks = std::min(ch, 16);
   vtkRenderWindow* renWin = ren->GetRenderWindow();
   this->LastRenderAborted = false;
   for (int c = 0; c < chunks && !this->LastRenderAborted; ++c)
   {
-    const int first = static_cast<int>(static_cast<long long>(height) * c / chunks);
-    const int last = static_cast<int>(static_cast<long long>(height) * (c + 1) / chunks);
+    const int first = static_cast<int>(static_cast<long long>(ch) * c / chunks);
+    const int last = static_cast<int>(static_cast<long long>(ch) * (c + 1) / chunks);
     ParallelFor(this->NumberOfThreads, first, last, 1, rows);
-    double progress = static_cast<double>(last) / height;
+    double progress = static_cast<double>(last) / ch;
     this->InvokeEvent(vtkCommand::ProgressEvent, &progress);
     this->LastRenderAborted = renWin && c + 1 < chunks && renWin->CheckAbortStatus();
+  }
+  if (!fullSize)
+  {
+    slitlight::Upsample(impl.coarse.data(), cw, ch, rgba->GetPointer(0), width, height);
   }
   this->InvokeEvent(vtkCommand::EndEvent, nullptr);
 
@@ -507,6 +564,59 @@ void vtkSlitLightVolumeMapper::Internals::Reslice(
   const float* op = static_cast<const float*>(out->GetVoidPointer(0));
   dst.density.assign(op, op + out->GetNumberOfTuples());
   dst.gradient.clear();
+}
+
+vtkDataArray* vtkSlitLightVolumeMapper::SelectScalars(vtkImageData* input,
+  vtkVolumeProperty* property, int& component, int sampleDims[3], bool& cells)
+{
+  int cellFlag = 0;
+  vtkDataArray* scalars = this->GetScalars(
+    input, this->ScalarMode, this->ArrayAccessMode, this->ArrayId, this->ArrayName, cellFlag);
+  if (!scalars)
+  {
+    vtkErrorMacro("The input has no scalars to render.");
+    return nullptr;
+  }
+  int dims[3];
+  input->GetDimensions(dims);
+  cells = cellFlag == 1;
+  vtkIdType expected = 1;
+  for (int a = 0; a < 3; ++a)
+  {
+    sampleDims[a] = cells ? std::max(dims[a] - 1, 1) : dims[a];
+    expected *= sampleDims[a];
+  }
+  if (cellFlag > 1 || scalars->GetNumberOfTuples() != expected)
+  {
+    vtkErrorMacro("The scalars (" << scalars->GetNumberOfTuples()
+                                  << " tuples) do not match the image's points or cells.");
+    return nullptr;
+  }
+  const int n = scalars->GetNumberOfComponents();
+  component = 0;
+  if (n > 1)
+  {
+    // Independent components: the property selects one by giving it the
+    // only non-zero weight, as VTK renders weighted components.
+    int chosen = -1, nonZero = 0;
+    for (int c = 0; c < n && c < VTK_MAX_VRCOMP; ++c)
+    {
+      if (property->GetComponentWeight(c) != 0.0)
+      {
+        chosen = c;
+        ++nonZero;
+      }
+    }
+    if (!property->GetIndependentComponents() || nonZero != 1)
+    {
+      vtkErrorMacro("The scalars have " << n
+                                        << " components: turn the property's IndependentComponents on "
+                                           "and give one component weight 1 and the others 0.");
+      return nullptr;
+    }
+    component = chosen;
+  }
+  return scalars;
 }
 
 bool vtkSlitLightVolumeMapper::SetUpRegion(
@@ -646,4 +756,9 @@ void vtkSlitLightVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "LastRenderWasDirect: " << this->LastRenderWasDirect << "\n";
   os << indent << "LastRenderTime: " << this->LastRenderTime << "\n";
   os << indent << "LastRenderAborted: " << this->LastRenderAborted << "\n";
+  os << indent << "InteractiveSampleDistance: " << this->InteractiveSampleDistance << "\n";
+  os << indent << "ImageSampleDistance: " << this->ImageSampleDistance << "\n";
+  os << indent << "MinimumImageSampleDistance: " << this->MinimumImageSampleDistance << "\n";
+  os << indent << "MaximumImageSampleDistance: " << this->MaximumImageSampleDistance << "\n";
+  os << indent << "AutoAdjustSampleDistances: " << this->AutoAdjustSampleDistances << "\n";
 }

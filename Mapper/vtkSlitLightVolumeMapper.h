@@ -49,7 +49,9 @@
 
 #include <memory> // For std::unique_ptr
 
+class vtkDataArray;
 class vtkImageData;
+class vtkVolumeProperty;
 class vtkPiecewiseFunction;
 class vtkRayCastImageDisplayHelper;
 namespace slitlight
@@ -135,6 +137,38 @@ public:
 
   ///@{
   /**
+   * Level of detail, as VTK's CPU mappers. A render whose vtkVolume has an
+   * allocated render time below 1 s (an interactive render) samples the
+   * view rays at InteractiveSampleDistance (0, the default: twice the still
+   * distance) and computes one pixel in ImageSampleDistance along each axis,
+   * upsampled to the full image. With AutoAdjustSampleDistances on (the
+   * default), interactive renders adapt that pixel spacing to the allocated
+   * time, between MinimumImageSampleDistance and MaximumImageSampleDistance,
+   * and still renders use the minimum (full quality).
+   */
+  vtkSetClampMacro(InteractiveSampleDistance, double, 0.0, VTK_DOUBLE_MAX);
+  vtkGetMacro(InteractiveSampleDistance, double);
+  vtkSetClampMacro(ImageSampleDistance, double, 1.0, 32.0);
+  vtkGetMacro(ImageSampleDistance, double);
+  vtkSetClampMacro(MinimumImageSampleDistance, double, 1.0, 32.0);
+  vtkGetMacro(MinimumImageSampleDistance, double);
+  vtkSetClampMacro(MaximumImageSampleDistance, double, 1.0, 32.0);
+  vtkGetMacro(MaximumImageSampleDistance, double);
+  vtkSetClampMacro(AutoAdjustSampleDistances, vtkTypeBool, 0, 1);
+  vtkGetMacro(AutoAdjustSampleDistances, vtkTypeBool);
+  vtkBooleanMacro(AutoAdjustSampleDistances, vtkTypeBool);
+  ///@}
+
+  ///@{
+  /**
+   * The sample distance and image sample distance the last render used.
+   */
+  vtkGetMacro(LastSampleDistance, double);
+  vtkGetMacro(LastImageSampleDistance, double);
+  ///@}
+
+  ///@{
+  /**
    * Intermix opaque geometry (default on), as vtkFixedPointVolumeRayCastMapper
    * does: in Render(), view rays stop at the surfaces already in the depth
    * buffer, so geometry in front hides the volume and the volume hides
@@ -186,6 +220,14 @@ protected:
   vtkPiecewiseFunction* ScatteringFunction = nullptr;
   int NumberOfThreads = 0;
   vtkTypeBool IntermixIntersectingGeometry = 1;
+  double InteractiveSampleDistance = 0.0;
+  double ImageSampleDistance = 1.0;
+  double MinimumImageSampleDistance = 1.0;
+  double MaximumImageSampleDistance = 10.0;
+  vtkTypeBool AutoAdjustSampleDistances = 1;
+  double LastSampleDistance = 0.0;
+  double LastImageSampleDistance = 1.0;
+  bool LastInteractive = false;
   bool LastRenderWasDirect = true;
   double LastRenderTime = 0.0;
   bool LastRenderAborted = false;
@@ -195,6 +237,11 @@ protected:
   /// The image, with view rays stopped at depth (a depth buffer of the
   /// renderer's size, or nullptr).
   vtkImageData* RenderImage(vtkRenderer* ren, vtkVolume* vol, const float* depth);
+
+  /// The scalars to render (with errors for what cannot be), the component,
+  /// the number of samples per axis and whether they are cell data.
+  vtkDataArray* SelectScalars(vtkImageData* input, vtkVolumeProperty* property, int& component,
+    int sampleDims[3], bool& cells);
 
   /// Cropping and clipping planes in the rendered volume's index space.
   bool SetUpRegion(vtkImageData* input, const double toSource[16], slitlight::Region& region);

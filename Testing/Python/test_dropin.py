@@ -175,3 +175,76 @@ def test_a_clipping_plane_removes_the_half_space_behind_its_normal(elevation):
     keep = [i for i in range(48) if s.pixel_x(i) > 13]
     np.testing.assert_allclose(img[24, keep, 3], full[24, keep, 3], atol=0.02)
     assert (img[..., 3] > 1e-4).sum() < 0.6 * (full[..., 3] > 1e-4).sum()
+
+
+def ball_image(n=20):
+    z, y, x = np.mgrid[0:n, 0:n, 0:n].astype(np.float32)
+    c = (n - 1) / 2.0
+    r = np.sqrt((x - c) ** 2 + (y - c * 0.8) ** 2 + (z - c) ** 2)
+    return np.clip((0.4 * n - r) / 3.0 + 0.5, 0.0, 1.0).astype(np.float32)
+
+
+def test_interactive_renders_are_coarser_and_the_still_render_after_them_is_full_quality():
+    s = Scene(volume_from_array(ball_image()), step_property(threshold=0.3, opacity=0.3, shade=True), 64, 64)
+    s.mapper.SetSampleDistance(0.5)
+    still = s.render()
+    assert s.mapper.GetLastImageSampleDistance() == 1.0 and s.mapper.GetLastSampleDistance() == 0.5
+    s.vol.SetAllocatedRenderTime(0.05, s.ren)  # what an interactor's desired update rate gives
+    s.mapper.AutoAdjustSampleDistancesOff()
+    s.mapper.SetImageSampleDistance(4.0)
+    s.mapper.SetInteractiveSampleDistance(1.5)
+    moving = s.render()
+    assert s.mapper.GetLastImageSampleDistance() == 4.0 and s.mapper.GetLastSampleDistance() == 1.5
+    assert moving.shape == still.shape
+    assert not np.array_equal(moving, still)
+    assert np.sqrt(np.mean((moving - still) ** 2)) < 0.08  # the same picture, coarser
+    # Auto-adjusted: the pixel spacing stays within its bounds.
+    s.mapper.AutoAdjustSampleDistancesOn()
+    s.mapper.SetMaximumImageSampleDistance(6.0)
+    for _ in range(3):
+        s.render()
+        assert 1.0 <= s.mapper.GetLastImageSampleDistance() <= 6.0
+    s.vol.SetAllocatedRenderTime(10.0, s.ren)
+    s.mapper.SetImageSampleDistance(1.0)
+    assert np.array_equal(s.render(), still)
+    assert s.mapper.GetLastImageSampleDistance() == 1.0
+
+
+def test_cell_scalars_render_as_samples_at_the_cell_centres():
+    from vtkmodules.util.numpy_support import numpy_to_vtk
+    from vtkmodules.vtkCommonDataModel import vtkImageData
+
+    a = ball_image()
+    prop = step_property(threshold=0.3, opacity=0.3, shade=True)
+    points = Scene(volume_from_array(a, origin=(0.5, 0.5, 0.5)), prop, 48, 48, centre=(10.0, 10.0, 10.0))
+    ref = points.render()
+    img = vtkImageData()
+    img.SetDimensions(21, 21, 21)  # 20^3 cells whose centres are the points above
+    arr = numpy_to_vtk(a.ravel(), deep=1)
+    img.GetCellData().SetScalars(arr)
+    cells = Scene(img, prop, 48, 48, centre=(10.0, 10.0, 10.0))
+    out = cells.render()
+    assert ref[..., 3].max() > 0.5
+    np.testing.assert_allclose(out, ref, atol=1e-6)
+
+
+def test_one_component_of_a_multi_component_array_is_selected_by_the_weights():
+    from vtkmodules.util.numpy_support import numpy_to_vtk
+    from vtkmodules.vtkCommonDataModel import vtkImageData
+
+    a = ball_image()
+    prop = step_property(threshold=0.3, opacity=0.3)
+    single = Scene(volume_from_array(a), prop, 32, 32).render()
+    two = np.stack([np.zeros_like(a), a], axis=-1).reshape(-1, 2)
+    img = vtkImageData()
+    img.SetDimensions(20, 20, 20)
+    img.GetPointData().SetScalars(numpy_to_vtk(two, deep=1))
+    s = Scene(img, prop, 32, 32)
+    errors = Errors(s.mapper)
+    prop.IndependentComponentsOn()
+    prop.SetComponentWeight(0, 0.0)
+    prop.SetComponentWeight(1, 1.0)
+    np.testing.assert_array_equal(s.render(), single)
+    prop.SetComponentWeight(0, 1.0)  # two components weighted: refused
+    assert s.mapper.RenderToImage(s.ren, s.vol) is None
+    assert errors.messages and "components" in errors.messages[-1]
