@@ -176,29 +176,42 @@ struct Plane
   }
 };
 
-/// Light returned towards the viewer by one sample: isotropic scattering
-/// (equation 3) plus Phong reflection (equations 4-6), times the incident light.
-template <bool Shade>
-inline glm::vec3 Emission(const Tables& tab, int idx, float incident, const Light& light,
-  const Reflection& refl, const Plane& plane, const View& view, double x, double y, double u,
-  double t)
+/// What one sample holds for the light: its opacity for the view step, the
+/// light it scatters (f_s) and the weight of its Phong terms (f_a x colour).
+struct Sample
+{
+  float alpha;
+  glm::vec3 scattering, reflectance;
+};
+
+inline Sample FromTables(const Tables& tab, int idx)
 {
   const float* s = &tab.scattering[3 * idx];
   const float* r = &tab.reflectance[3 * idx];
-  glm::vec3 e = incident * light.color * glm::vec3(s[0], s[1], s[2]) +
-    light.ambient * glm::vec3(r[0], r[1], r[2]);
+  return { tab.viewAlpha[idx], glm::vec3(s[0], s[1], s[2]), glm::vec3(r[0], r[1], r[2]) };
+}
+
+/// Light returned towards the viewer by one sample: isotropic scattering
+/// (equation 3) plus Phong reflection (equations 4-6), times the incident
+/// light. V is the unit vector to the viewer in (u, t, up); gradient() gives
+/// the density gradient in the same frame, and is called only when needed.
+template <bool Shade, typename GradientFn>
+inline glm::vec3 Emission(const Sample& smp, float incident, const Light& light,
+  const Reflection& refl, GradientFn gradient, const glm::vec3& V, double u, double t)
+{
+  glm::vec3 e = incident * light.color * smp.scattering + light.ambient * smp.reflectance;
   if (Shade)
   {
-    glm::vec3 n = glm::vec3(view.gradientToView * glm::dvec3(plane.Gradient(x, y)));
+    glm::vec3 n = gradient();
     const float len = glm::length(n);
     if (!(len > 1e-12f) || incident <= 0.0f)
     {
       return e; // no surface, or no light: no reflection (and no NaN)
     }
     n /= len;
-    if (n.y > 0.0f)
+    if (glm::dot(n, V) < 0.0f)
     {
-      n = -n; // two-sided: the normal faces the viewer, who looks along +t
+      n = -n; // two-sided: the normal faces the viewer
     }
     glm::vec3 l;
     if (light.positional)
@@ -206,23 +219,34 @@ inline glm::vec3 Emission(const Tables& tab, int idx, float incident, const Ligh
       glm::vec2 toLight(
         static_cast<float>(light.position.x - u), static_cast<float>(light.position.y - t));
       const float d = glm::length(toLight);
-      l = d > 0.0f ? glm::vec3(toLight / d, 0.0f) : glm::vec3(0.0f, -1.0f, 0.0f);
+      l = d > 0.0f ? glm::vec3(toLight / d, 0.0f) : V;
     }
     else
     {
       l = glm::vec3(-static_cast<float>(light.direction.x), -static_cast<float>(light.direction.y), 0.0f);
     }
     const float ndotl = std::max(glm::dot(n, l), 0.0f);
-    glm::vec3 phong = refl.diffuse * ndotl * glm::vec3(r[0], r[1], r[2]);
+    glm::vec3 phong = refl.diffuse * ndotl * smp.reflectance;
     if (refl.specular > 0.0f)
     {
       const glm::vec3 reflected = 2.0f * glm::dot(n, l) * n - l;
-      const float rdotv = std::max(-reflected.y, 0.0f); // V = (0, -1, 0)
-      phong += refl.specular * tab.viewAlpha[idx] * std::pow(rdotv, refl.power) * glm::vec3(1.0f);
+      const float rdotv = std::max(glm::dot(reflected, V), 0.0f);
+      phong += refl.specular * smp.alpha * std::pow(rdotv, refl.power) * glm::vec3(1.0f);
     }
     e += incident * light.color * phong;
   }
   return e;
+}
+
+/// The same for a slice plane of a parallel view: the viewer looks along +t.
+template <bool Shade>
+inline glm::vec3 Emission(const Tables& tab, int idx, float incident, const Light& light,
+  const Reflection& refl, const Plane& plane, const View& view, double x, double y, double u,
+  double t)
+{
+  auto gradient = [&]() { return glm::vec3(view.gradientToView * glm::dvec3(plane.Gradient(x, y))); };
+  return Emission<Shade>(
+    FromTables(tab, idx), incident, light, refl, gradient, glm::vec3(0.0f, -1.0f, 0.0f), u, t);
 }
 
 /// A view ray goes on while light still reaches the viewer through it and
