@@ -48,6 +48,9 @@ struct Tables
   std::vector<unsigned char> empty; // 1: the density neither absorbs nor returns light
   std::vector<float> opacity;     // f_a per ScalarOpacityUnitDistance (uncorrected)
   std::vector<float> color;       // rgb: c
+  std::vector<float> scatteringPerUnit; // explicit f_s per ScalarOpacityUnitDistance
+  bool explicitScattering = false;
+  double unitDistance = 1.0;      // ScalarOpacityUnitDistance
 
   int Index(float d) const { return static_cast<int>(d * (this->size - 1) + 0.5f); }
 };
@@ -81,6 +84,21 @@ struct View
   double du = 1.0;             // world width of a column
   double tMin = 0.0, tMax = 0.0, dt = 1.0;
   glm::dmat3 gradientToView{ 1.0 }; // index gradient -> (u, t, up) world gradient
+  // Exact perspective: every row's rays fan out from the eye in the plane
+  // through the eye and the row (see Renderer::FanRow).
+  struct Perspective
+  {
+    bool enabled = false;
+    glm::dvec3 eyeW{ 0.0 }, rightW{ 1, 0, 0 }, upW{ 0, 0, 1 }, dopW{ 0, 1, 0 }; // world
+    glm::dmat3 worldToIndex{ 1.0 };
+    glm::dvec3 worldToIndexOffset{ 0.0 };
+    glm::dmat3 gradientToWorld{ 1.0 }; // index gradient -> world gradient
+    double tanH = 0.0, tanW = 0.0;     // tangents of half the view angle (vertical, horizontal)
+    glm::dvec3 corners[8];             // the volume's corners, world
+    // The slit light, world: through `point` along the view-up, or travelling along `travel`.
+    bool positional = false;
+    glm::dvec3 point{ 0.0 }, travel{ 0.0, 1.0, 0.0 };
+  } persp;
   // Opaque geometry: view rays stop at t = stopDepth[j * width + i] *
   // depthLength (a depth buffer, 0 at the near plane, 1 at the far one).
   const float* stopDepth = nullptr;
@@ -322,20 +340,7 @@ private:
   /// Builds the plane through row j; false when the row misses the volume.
   bool SetUpPlane(int j, detail::Plane& plane) const
   {
-    const int nz = vol->dims[2];
-    const double z = view.origin.z + j * view.rowStep.z;
-    const double tol = nz > 1 ? 1e-9 : 0.5; // a lone slice is seen half a voxel deep
-    if (!(z >= -tol && z <= nz - 1 + tol))
-    {
-      return false;
-    }
-    plane.vol = vol;
-    const double zc = std::min(std::max(z, 0.0), static_cast<double>(nz - 1));
-    plane.k0 = std::min(static_cast<int>(zc), std::max(nz - 2, 0));
-    plane.k1 = std::min(plane.k0 + 1, nz - 1);
-    plane.f = static_cast<float>(zc - plane.k0);
-    plane.z = zc;
-    return true;
+    return this->PlaneAt(view.origin.z + j * view.rowStep.z, plane);
   }
 
   /// Depth samples [first, last] of column i that lie inside the plane's
@@ -379,6 +384,11 @@ private:
   {
     const int w = view.width;
     std::fill(out, out + 4 * static_cast<size_t>(w), 0.0f);
+    if (view.persp.enabled)
+    {
+      opt.shade ? this->FanRow<true>(j, out, s) : this->FanRow<false>(j, out, s);
+      return;
+    }
     detail::Plane plane;
     if (!this->SetUpPlane(j, plane))
     {
@@ -793,6 +803,304 @@ private:
         }
       }
     }
+  }
+public:
+  /// The plane of perspective row j: the eye, the camera's right vector and
+  /// T, the unit direction of the row's centre ray; column i's ray has
+  /// lateral slope slope0 + i * slopeStep per unit of t.
+  struct FanPlane
+  {
+    glm::dvec3 T{ 0.0 }, N{ 0.0 };
+    double slope0 = 0.0, slopeStep = 0.0;
+    double tMin = 0.0, tMax = 0.0;
+    Light light;
+  };
+
+  FanPlane FanPlaneOf(int j) const
+  {
+    const View::Perspective& P = view.persp;
+    FanPlane f;
+    const double y = (2.0 * j + 1.0) / view.height - 1.0;
+    const glm::dvec3 d = P.dopW + y * P.tanH * P.upW;
+    const double len = glm::length(d);
+    f.T = d / len;
+    f.N = glm::normalize(glm::cross(P.rightW, f.T));
+    f.slope0 = (1.0 / view.width - 1.0) * P.tanW / len;
+    f.slopeStep = 2.0 / view.width * P.tanW / len;
+    f.tMin = VTK_SLIT_INF;
+    f.tMax = -VTK_SLIT_INF;
+    for (const glm::dvec3& c : P.corners)
+    {
+      const double t = glm::dot(c - P.eyeW, f.T);
+      f.tMin = std::min(f.tMin, t);
+      f.tMax = std::max(f.tMax, t);
+    }
+    f.tMin = std::max(f.tMin, 1e-6 * std::max(std::abs(f.tMax), 1.0));
+    f.light = light;
+    if (P.positional)
+    {
+      // Where the slit (the line through the light along the view-up) crosses the plane.
+      const double along = glm::dot(P.upW, f.N);
+      const double sh = std::abs(along) > 1e-12 ? -glm::dot(P.point - P.eyeW, f.N) / along : 0.0;
+      const glm::dvec3 q = P.point + sh * P.upW - P.eyeW;
+      f.light.positional = true;
+      f.light.position = glm::dvec2(glm::dot(q, P.rightW), glm::dot(q, f.T));
+    }
+    else
+    {
+      glm::dvec2 w(glm::dot(P.travel, P.rightW), glm::dot(P.travel, f.T));
+      const double wl = glm::length(w);
+      f.light.positional = false;
+      f.light.direction = wl > 0.0 ? w / wl : glm::dvec2(0.0, 1.0);
+    }
+    return f;
+  }
+
+  /// True when every perspective row can be lit in one front-to-back pass
+  /// (the light ahead of the samples, within 45 degrees, as SinglePass).
+  bool PerspectiveSinglePass() const
+  {
+    if (!opt.shadows)
+    {
+      return true;
+    }
+    for (int j = 0; j < view.height; ++j)
+    {
+      const FanPlane f = this->FanPlaneOf(j);
+      if (f.tMax <= f.tMin)
+      {
+        continue;
+      }
+      if (!f.light.positional)
+      {
+        if (!(f.light.direction.y >= std::abs(f.light.direction.x)))
+        {
+          return false;
+        }
+        continue;
+      }
+      const double ahead = f.tMin - f.light.position.y;
+      const double sLo = f.slope0, sHi = f.slope0 + (view.width - 1) * f.slopeStep;
+      double side = 0.0;
+      for (double t : { f.tMin, f.tMax })
+      {
+        for (double sl : { sLo, sHi })
+        {
+          side = std::max(side, std::abs(sl * t - f.light.position.x) - (t - f.tMin));
+        }
+      }
+      if (!(ahead > 0.0 && ahead >= side))
+      {
+        return false;
+      }
+    }
+    return true;
+  }
+
+private:
+  /// A perspective row: section 3.3's front-to-back pass over a plane
+  /// through the eye. The samples of column i at depth t lie on its ray,
+  /// u = (slope0 + i slopeStep) t; the light rays are followed as in a
+  /// parallel plane, in the plane's own (u, t) frame.
+  template <bool Shade>
+  void FanRow(int j, float* out, Scratch& s) const
+  {
+    const View::Perspective& P = view.persp;
+    const FanPlane f = this->FanPlaneOf(j);
+    const int w = view.width;
+    if (!(f.tMax > f.tMin))
+    {
+      return;
+    }
+    const double dt = view.dt;
+    const int nT = std::max(1, static_cast<int>(std::ceil((f.tMax - f.tMin) / dt)) + 1);
+    const glm::dvec3 eye = P.worldToIndex * P.eyeW + P.worldToIndexOffset;
+    const glm::dvec3 rIdx = P.worldToIndex * P.rightW, tIdx = P.worldToIndex * f.T;
+    auto at = [&](double u, double t) { return eye + u * rIdx + t * tIdx; };
+    glm::dmat3 basisT; // rows: right, T, N
+    basisT[0] = glm::dvec3(P.rightW.x, f.T.x, f.N.x);
+    basisT[1] = glm::dvec3(P.rightW.y, f.T.y, f.N.y);
+    basisT[2] = glm::dvec3(P.rightW.z, f.T.z, f.N.z);
+    const glm::dmat3 gradientToPlane = basisT * P.gradientToWorld;
+
+    // Samples of each column inside the volume, by a slab test in 3D.
+    s.colFirst.assign(w, 1);
+    s.colLast.assign(w, 0);
+    int iLo = w, iHi = -1;
+    for (int i = 0; i < w; ++i)
+    {
+      const double sl = f.slope0 + i * f.slopeStep;
+      const glm::dvec3 dir = tIdx + sl * rIdx;
+      double lo = f.tMin, hi = f.tMax;
+      for (int a = 0; a < 3; ++a)
+      {
+        const double maxIdx = vol->dims[a] - 1 + (vol->dims[a] == 1 ? 0.5 : 0.0);
+        const double minIdx = vol->dims[a] == 1 ? -0.5 : 0.0;
+        if (std::abs(dir[a]) < 1e-300)
+        {
+          if (eye[a] < minIdx || eye[a] > maxIdx)
+          {
+            lo = 1.0;
+            hi = 0.0;
+          }
+          continue;
+        }
+        double t0 = (minIdx - eye[a]) / dir[a], t1 = (maxIdx - eye[a]) / dir[a];
+        if (t0 > t1)
+        {
+          std::swap(t0, t1);
+        }
+        lo = std::max(lo, t0);
+        hi = std::min(hi, t1);
+      }
+      if (lo <= hi)
+      {
+        s.colFirst[i] = std::max(0, static_cast<int>(std::ceil((lo - f.tMin) / dt - 1e-9)));
+        s.colLast[i] = std::min(nT - 1, static_cast<int>(std::floor((hi - f.tMin) / dt + 1e-9)));
+        if (s.colFirst[i] <= s.colLast[i])
+        {
+          iLo = std::min(iLo, i);
+          iHi = std::max(iHi, i);
+        }
+      }
+    }
+    if (iLo > iHi)
+    {
+      return;
+    }
+    s.viewT.assign(w, 1.0f);
+    s.color.assign(3 * static_cast<size_t>(w), 0.0f);
+
+    // ABSORP_PATH1: rays covering the row's samples, at most one far column apart.
+    RayBundle& rays = s.rays;
+    const double sLo = f.slope0 + iLo * f.slopeStep, sHi = f.slope0 + iHi * f.slopeStep;
+    const double uLo = std::min(sLo * f.tMin, sLo * f.tMax), uHi = std::max(sHi * f.tMin, sHi * f.tMax);
+    const double spacing = std::max(f.slopeStep * f.tMax, 1e-12);
+    if (opt.shadows)
+    {
+      if (f.light.positional)
+      {
+        const double uL = f.light.position.x, tL = f.light.position.y;
+        double lo = VTK_SLIT_INF, hi = -VTK_SLIT_INF;
+        for (double t : { f.tMin, f.tMax })
+        {
+          for (double u : { uLo, uHi })
+          {
+            lo = std::min(lo, (u - uL) / (t - tL));
+            hi = std::max(hi, (u - uL) / (t - tL));
+          }
+        }
+        rays.Diverging(tL, uL, lo, hi, f.tMax, spacing);
+      }
+      else
+      {
+        rays.Parallel(f.light.direction.x / f.light.direction.y, f.tMin, f.tMax, uLo, uHi, spacing);
+      }
+    }
+
+    detail::Plane plane;
+    const float term = opt.termination;
+    const double unit = tab->unitDistance;
+    for (int k = 0; k < nT; ++k)
+    {
+      const double t = f.tMin + k * dt;
+      bool anyOpen = false;
+      for (int i = iLo; i <= iHi; ++i)
+      {
+        const bool open = detail::Open(s.viewT[i], term);
+        anyOpen = anyOpen || (open && k <= s.colLast[i]);
+        if (k < s.colFirst[i] || k > s.colLast[i] || !open)
+        {
+          continue;
+        }
+        const double sl = f.slope0 + i * f.slopeStep;
+        const double u = sl * t;
+        const glm::dvec3 p = at(u, t);
+        if (!this->PlaneAt(p.z, plane))
+        {
+          continue;
+        }
+        const float d = plane.Density(p.x, p.y);
+        if (d < 0.0f)
+        {
+          continue;
+        }
+        const int idx = tab->Index(d);
+        if (tab->empty[idx])
+        {
+          continue;
+        }
+        // The step along this column's ray is longer than dt by its slope.
+        const double ds = dt * std::sqrt(1.0 + sl * sl);
+        const float alpha = 1.0f - detail::LightTransmittance(*tab, idx, static_cast<float>(ds));
+        const float* c = &tab->color[3 * idx];
+        const glm::vec3 colour(c[0], c[1], c[2]);
+        detail::Sample smp{ alpha, glm::vec3(0.0f), alpha * colour };
+        if (tab->explicitScattering)
+        {
+          smp.scattering = glm::vec3(tab->scatteringPerUnit[idx] * static_cast<float>(ds / unit));
+        }
+        else
+        {
+          smp.scattering = alpha * colour;
+        }
+        const float incident = opt.shadows ? rays.Light(t, u) : 1.0f;
+        auto gradient = [&]() {
+          return glm::vec3(gradientToPlane * glm::dvec3(plane.Gradient(p.x, p.y)));
+        };
+        const glm::vec3 V = glm::vec3(glm::normalize(glm::dvec3(-sl, -1.0, 0.0)));
+        const glm::vec3 e = detail::Emission<Shade>(smp, incident, f.light, refl, gradient, V, u, t);
+        s.color[3 * i] += s.viewT[i] * e.x;
+        s.color[3 * i + 1] += s.viewT[i] * e.y;
+        s.color[3 * i + 2] += s.viewT[i] * e.z;
+        s.viewT[i] *= 1.0f - alpha;
+      }
+      if (!anyOpen)
+      {
+        break;
+      }
+      if (opt.shadows)
+      {
+        for (int r = 0; r < rays.count; ++r)
+        {
+          if (rays.T[r] <= 0.0f)
+          {
+            continue;
+          }
+          const glm::dvec3 p = at(rays.Position(r, t), t);
+          if (this->PlaneAt(p.z, plane))
+          {
+            this->AbsorbRay(rays, r, plane.Density(p.x, p.y), dt);
+          }
+        }
+      }
+    }
+    for (int i = iLo; i <= iHi; ++i)
+    {
+      float* px = out + 4 * static_cast<size_t>(i);
+      px[0] = s.color[3 * i];
+      px[1] = s.color[3 * i + 1];
+      px[2] = s.color[3 * i + 2];
+      px[3] = 1.0f - s.viewT[i];
+    }
+  }
+
+  /// The slice plane at index height z (false: outside the volume).
+  bool PlaneAt(double z, detail::Plane& plane) const
+  {
+    const int nz = vol->dims[2];
+    const double tol = nz > 1 ? 1e-9 : 0.5; // a lone slice is seen half a voxel deep
+    if (!(z >= -tol && z <= nz - 1 + tol))
+    {
+      return false;
+    }
+    plane.vol = vol;
+    const double zc = std::min(std::max(z, 0.0), static_cast<double>(nz - 1));
+    plane.k0 = std::min(static_cast<int>(zc), std::max(nz - 2, 0));
+    plane.k1 = std::min(plane.k0 + 1, nz - 1);
+    plane.f = static_cast<float>(zc - plane.k0);
+    plane.z = zc;
+    return true;
   }
 };
 

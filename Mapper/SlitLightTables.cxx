@@ -22,6 +22,8 @@ void BuildTables(vtkVolumeProperty* property, vtkPiecewiseFunction* scattering, 
   tab.empty.assign(n, 0);
   tab.opacity.assign(n, 0.0f);
   tab.color.assign(3 * n, 0.0f);
+  tab.scatteringPerUnit.assign(n, 0.0f);
+  tab.explicitScattering = scattering != nullptr;
 
   vtkPiecewiseFunction* opacity = property->GetScalarOpacity(0);
   const bool grey = property->GetColorChannels(0) == 1;
@@ -33,6 +35,7 @@ void BuildTables(vtkVolumeProperty* property, vtkPiecewiseFunction* scattering, 
     unit = 1.0;
   }
   const double exponent = step / unit;
+  tab.unitDistance = unit;
 
   for (int i = 0; i < n; ++i)
   {
@@ -55,6 +58,7 @@ void BuildTables(vtkVolumeProperty* property, vtkPiecewiseFunction* scattering, 
       rgbTF->GetColor(s, rgb);
     }
     const double fs = scattering ? std::min(std::max(scattering->GetValue(s), 0.0), 1.0) : 0.0;
+    tab.scatteringPerUnit[i] = static_cast<float>(fs);
     for (int c = 0; c < 3; ++c)
     {
       const double colour = std::isfinite(rgb[c]) ? std::min(std::max(rgb[c], 0.0), 1.0) : 0.0;

@@ -75,6 +75,59 @@ void ComputeGradients(Prepared& v, int threads)
   });
 }
 
+/// The kernel's perspective camera: VTK's camera frame, the view angle, the
+/// volume's index <-> world maps and corners, and the slit light in world
+/// coordinates (none: a headlight along the view).
+void SetUpPerspective(vtkCamera* cam, double aspect, const double indexToWorld[16],
+  const int dims[3], vtkLight* light, slitlight::View::Perspective& P)
+{
+  vtkMatrix4x4* vt = cam->GetViewTransformMatrix(); // rows: right, up, -dop
+  for (int a = 0; a < 3; ++a)
+  {
+    P.rightW[a] = vt->GetElement(0, a);
+    P.upW[a] = vt->GetElement(1, a);
+    P.dopW[a] = -vt->GetElement(2, a);
+  }
+  const double* eye = cam->GetPosition();
+  P.eyeW = glm::dvec3(eye[0], eye[1], eye[2]);
+  const double half = std::tan(vtkMath::RadiansFromDegrees(cam->GetViewAngle()) / 2.0);
+  P.tanH = cam->GetUseHorizontalViewAngle() ? half / aspect : half;
+  P.tanW = P.tanH * aspect;
+  vtkNew<vtkMatrix4x4> w2i;
+  w2i->DeepCopy(indexToWorld);
+  w2i->Invert();
+  for (int r = 0; r < 3; ++r)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      P.worldToIndex[c][r] = w2i->GetElement(r, c);
+      P.gradientToWorld[r][c] = w2i->GetElement(r, c); // the transpose
+    }
+    P.worldToIndexOffset[r] = w2i->GetElement(r, 3);
+  }
+  for (int c = 0; c < 8; ++c)
+  {
+    const double idx[3] = { (c & 1) ? dims[0] - 1.0 : 0.0, (c & 2) ? dims[1] - 1.0 : 0.0,
+      (c & 4) ? dims[2] - 1.0 : 0.0 };
+    for (int r = 0; r < 3; ++r)
+    {
+      P.corners[c][r] = indexToWorld[4 * r + 3] + indexToWorld[4 * r] * idx[0] +
+        indexToWorld[4 * r + 1] * idx[1] + indexToWorld[4 * r + 2] * idx[2];
+    }
+  }
+  P.positional = light && light->GetPositional();
+  if (!light)
+  {
+    P.travel = P.dopW;
+    return;
+  }
+  double pos[3], focal[3];
+  light->GetTransformedPosition(pos);
+  light->GetTransformedFocalPoint(focal);
+  P.point = glm::dvec3(pos[0], pos[1], pos[2]);
+  P.travel = glm::dvec3(focal[0], focal[1], focal[2]) - P.point;
+}
+
 /// Renders image rows in parallel; each thread keeps its scratch arrays.
 struct RowFunctor
 {
@@ -193,11 +246,10 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
   {
     return nullptr;
   }
-  vtkWindow* win = ren->GetVTKWindow();
-  const int* winSize = win ? win->GetSize() : nullptr;
-  const double* vp = ren->GetViewport();
-  const int width = winSize ? static_cast<int>(std::lround(winSize[0] * (vp[2] - vp[0]))) : 0;
-  const int height = winSize ? static_cast<int>(std::lround(winSize[1] * (vp[3] - vp[1]))) : 0;
+  // The renderer's size in pixels, as VTK computes it (window size x viewport).
+  const int* renSize = ren->GetVTKWindow() ? ren->GetSize() : nullptr;
+  const int width = renSize ? renSize[0] : 0;
+  const int height = renSize ? renSize[1] : 0;
   if (width < 1 || height < 1)
   {
     vtkErrorMacro("The renderer has no size: set the render window's size.");
@@ -263,18 +315,14 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
     impl.reslicedFrom = 0;
   }
 
-  // The camera: a perspective camera is rendered as the parallel view of
-  // the same height at the focal point until exact perspective lands.
+  // The camera. A perspective camera is rendered exactly (each row's rays
+  // fan out from the eye) where the light allows one front-to-back pass;
+  // otherwise as the parallel view of the same height at the focal point.
   vtkCamera* cam = ren->GetActiveCamera();
   vtkNew<vtkCamera> parallel;
   parallel->DeepCopy(cam);
   if (!cam->GetParallelProjection())
   {
-    if (!this->WarnedPerspective)
-    {
-      vtkWarningMacro("Perspective cameras are rendered as the equivalent parallel view.");
-      this->WarnedPerspective = true;
-    }
     parallel->SetParallelProjection(1);
     parallel->SetParallelScale(
       cam->GetDistance() * std::tan(vtkMath::RadiansFromDegrees(cam->GetViewAngle()) / 2.0));
@@ -346,36 +394,6 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
   const int ch = std::max(1, static_cast<int>(std::ceil(height / imageStep - 1e-9)));
 
   const slitlight::ImageFrame frame = slitlight::CameraFrame(parallel, cw, ch);
-  slitlight::View view;
-  Prepared* volume = &impl.source;
-  this->LastRenderWasDirect =
-    slitlight::PlaneView(frame, impl.source.indexToWorld, impl.source.dims, step, view);
-  if (!this->LastRenderWasDirect)
-  {
-    // The paper's remedy for other views: rotate the volume first.
-    const std::array<double, 9> orientation = { frame.right.x, frame.right.y, frame.right.z,
-      frame.dop.x, frame.dop.y, frame.dop.z, frame.up.x, frame.up.y, frame.up.z };
-    std::array<double, 16> sourceMatrix;
-    std::copy(impl.source.indexToWorld, impl.source.indexToWorld + 16, sourceMatrix.begin());
-    if (impl.reslicedFrom != impl.source.builtFrom || orientation != impl.reslicedOrientation ||
-      sourceMatrix != impl.reslicedSourceMatrix)
-    {
-      impl.Reslice(frame, minSpacing, this->NumberOfThreads);
-      impl.reslicedOrientation = orientation;
-      impl.reslicedSourceMatrix = sourceMatrix;
-      impl.reslicedFrom = impl.source.builtFrom;
-    }
-    volume = &impl.resliced;
-    slitlight::PlaneView(frame, volume->indexToWorld, volume->dims, step, view);
-  }
-  if (shade && volume->gradient.empty())
-  {
-    ComputeGradients(*volume, this->NumberOfThreads);
-  }
-
-  slitlight::BuildTables(
-    property, this->ScatteringFunction, window[0], window[1], this->LookupTableSize, step, impl.tables);
-
   // The light: the renderer's first switched-on light, or a headlight.
   slitlight::Renderer kernel;
   ren->UpdateLightsGeometryToFollowCamera();
@@ -407,6 +425,58 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
   }
   kernel.light.ambient = kernel.light.color * static_cast<float>(property->GetAmbient(0));
 
+  kernel.opt.blend = blend;
+  kernel.opt.shadows = this->Shadows != 0;
+  kernel.opt.shade = shade;
+  kernel.opt.termination = static_cast<float>(this->TerminationThreshold);
+
+  slitlight::View view;
+  view.width = cw;
+  view.height = ch;
+  view.dt = step;
+  bool perspective = false;
+  if (!cam->GetParallelProjection())
+  {
+    kernel.view = view;
+    SetUpPerspective(cam, static_cast<double>(cw) / ch, impl.source.indexToWorld,
+      impl.source.dims, light, kernel.view.persp);
+    perspective = blend == slitlight::Blend::Composite && kernel.PerspectiveSinglePass();
+    if (!perspective && !this->WarnedPerspective)
+    {
+      vtkWarningMacro("This light placement (or blend mode) is not yet rendered in exact "
+                      "perspective: the equivalent parallel view is rendered.");
+      this->WarnedPerspective = true;
+    }
+  }
+  Prepared* volume = &impl.source;
+  this->LastRenderWasDirect = perspective ||
+    slitlight::PlaneView(frame, impl.source.indexToWorld, impl.source.dims, step, view);
+  if (!this->LastRenderWasDirect)
+  {
+    // The paper's remedy for other views: rotate the volume first.
+    const std::array<double, 9> orientation = { frame.right.x, frame.right.y, frame.right.z,
+      frame.dop.x, frame.dop.y, frame.dop.z, frame.up.x, frame.up.y, frame.up.z };
+    std::array<double, 16> sourceMatrix;
+    std::copy(impl.source.indexToWorld, impl.source.indexToWorld + 16, sourceMatrix.begin());
+    if (impl.reslicedFrom != impl.source.builtFrom || orientation != impl.reslicedOrientation ||
+      sourceMatrix != impl.reslicedSourceMatrix)
+    {
+      impl.Reslice(frame, minSpacing, this->NumberOfThreads);
+      impl.reslicedOrientation = orientation;
+      impl.reslicedSourceMatrix = sourceMatrix;
+      impl.reslicedFrom = impl.source.builtFrom;
+    }
+    volume = &impl.resliced;
+    slitlight::PlaneView(frame, volume->indexToWorld, volume->dims, step, view);
+  }
+  if (shade && volume->gradient.empty())
+  {
+    ComputeGradients(*volume, this->NumberOfThreads);
+  }
+
+  slitlight::BuildTables(
+    property, this->ScatteringFunction, window[0], window[1], this->LookupTableSize, step, impl.tables);
+
   slitlight::Volume kv;
   if (!this->SetUpRegion(input, volume->toSource, kv.region))
   {
@@ -417,7 +487,10 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
   std::copy(volume->dims, volume->dims + 3, kv.dims);
   kernel.vol = &kv;
   kernel.tab = &impl.tables;
+  const slitlight::View::Perspective persp = kernel.view.persp;
   kernel.view = view;
+  kernel.view.persp = persp;
+  kernel.view.persp.enabled = perspective;
   if (depth && cam->GetParallelProjection())
   {
     // The depth at each computed pixel's centre.
@@ -437,10 +510,6 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
   kernel.refl.diffuse = static_cast<float>(property->GetDiffuse(0));
   kernel.refl.specular = static_cast<float>(property->GetSpecular(0));
   kernel.refl.power = static_cast<float>(property->GetSpecularPower(0));
-  kernel.opt.blend = blend;
-  kernel.opt.shadows = this->Shadows != 0;
-  kernel.opt.shade = shade;
-  kernel.opt.termination = static_cast<float>(this->TerminationThreshold);
 
   // The image: one float RGBA array, row 0 at the bottom.
   this->Image->Initialize();

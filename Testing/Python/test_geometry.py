@@ -1,8 +1,6 @@
 """Views and geometry: pixels map to the world as VTK's camera maps them,
 anisotropic spacing is honoured, and the resliced path (other orientations)
 agrees with the direct path (views perpendicular to the slice axis)."""
-import math
-
 import numpy as np
 import pytest
 from vtkmodules.vtkCommonCore import vtkCommand
@@ -112,27 +110,6 @@ def test_resliced_path_agrees_with_the_direct_path():
     assert np.sqrt(np.mean((a[..., :3] - b[..., :3]) ** 2)) < 0.035
     # A wrongly oriented volume fails by far.
     assert np.sqrt(np.mean((a[..., 3] - b[:, ::-1, 3]) ** 2)) > 0.05
-
-
-def test_perspective_camera_warns_once_and_renders_the_parallel_view():
-    img_data = volume_from_array(ball((17, 17, 17), (1, 1, 1), (8, 8, 8), 6.0))
-    prop = step_property(threshold=0.5, opacity=0.3)
-    ren, win = scenes.make_renderer(32, 32)
-    vol, m = scenes.volume_actor(img_data, prop)
-    ren.AddVolume(vol)
-    cam = scenes.look_at_volume(ren, img_data)
-    cam.ParallelProjectionOff()
-    warnings = []
-    m.AddObserver(vtkCommand.WarningEvent, lambda o, e: warnings.append(e))
-    first = scenes.image_to_numpy(m.RenderToImage(ren, vol))
-    second = scenes.image_to_numpy(m.RenderToImage(ren, vol))
-    assert len(warnings) == 1
-    assert np.array_equal(first, second) and first[..., 3].max() > 0.5
-    # The equivalent parallel view has the height of the view angle at the focal point.
-    cam.ParallelProjectionOn()
-    cam.SetParallelScale(cam.GetDistance() * math.tan(math.radians(cam.GetViewAngle() / 2)))
-    parallel = scenes.image_to_numpy(m.RenderToImage(ren, vol))
-    assert np.array_equal(first, parallel)
 
 
 def test_constant_volume_with_shading_has_no_reflection_and_no_nan():
