@@ -361,31 +361,33 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
   }
   double step = this->SampleDistance > 0.0 ? this->SampleDistance : minSpacing;
 
-  // Level of detail: an interactive render (allocated time below a second)
-  // takes InteractiveSampleDistance and computes fewer pixels; a still
-  // render is full quality.
+  // Level of detail, as vtkFixedPointVolumeRayCastMapper: with
+  // AutoAdjustSampleDistances on, an interactive render (allocated time
+  // below a second) takes InteractiveSampleDistance and adapts the pixel
+  // spacing to the allocated time, and a still render is full quality;
+  // with it off, every render takes SampleDistance and ImageSampleDistance.
   const double allocated = vol->GetAllocatedRenderTime();
-  const bool interactive = allocated < 1.0;
+  const bool interactive = allocated < 1.0 && this->AutoAdjustSampleDistances;
   double imageStep = this->ImageSampleDistance;
   if (interactive)
   {
     step = this->InteractiveSampleDistance > 0.0 ? this->InteractiveSampleDistance : 2.0 * step;
-    if (this->AutoAdjustSampleDistances)
-    {
-      // Scale the pixel spacing by the root of the time ratio of the last frame.
-      const double previous = this->LastInteractive ? this->LastImageSampleDistance : 2.0;
-      const double ratio = this->LastInteractive && allocated > 0.0 && this->LastRenderTime > 0.0
-        ? std::sqrt(this->LastRenderTime / allocated)
-        : 1.0;
-      imageStep = previous * ratio;
-    }
+    // Scale the pixel spacing by the root of the time ratio of the last frame.
+    const double previous = this->LastInteractive ? this->LastImageSampleDistance : 2.0;
+    const double ratio = this->LastInteractive && allocated > 0.0 && this->LastRenderTime > 0.0
+      ? std::sqrt(this->LastRenderTime / allocated)
+      : 1.0;
+    imageStep = previous * ratio;
   }
   else if (this->AutoAdjustSampleDistances)
   {
     imageStep = this->MinimumImageSampleDistance;
   }
-  imageStep = std::min(std::max(imageStep, this->MinimumImageSampleDistance),
-    this->MaximumImageSampleDistance);
+  if (this->AutoAdjustSampleDistances)
+  {
+    imageStep = std::min(std::max(imageStep, this->MinimumImageSampleDistance),
+      this->MaximumImageSampleDistance);
+  }
   imageStep = std::max(imageStep, 1.0);
   this->LastInteractive = interactive;
   this->LastImageSampleDistance = imageStep;

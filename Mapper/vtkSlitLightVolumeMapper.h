@@ -137,14 +137,16 @@ public:
 
   ///@{
   /**
-   * Level of detail, as VTK's CPU mappers. A render whose vtkVolume has an
-   * allocated render time below 1 s (an interactive render) samples the
+   * Level of detail, as vtkFixedPointVolumeRayCastMapper. With
+   * AutoAdjustSampleDistances on (the default), a render whose vtkVolume has
+   * an allocated render time below 1 s (an interactive render) samples the
    * view rays at InteractiveSampleDistance (0, the default: twice the still
-   * distance) and computes one pixel in ImageSampleDistance along each axis,
-   * upsampled to the full image. With AutoAdjustSampleDistances on (the
-   * default), interactive renders adapt that pixel spacing to the allocated
-   * time, between MinimumImageSampleDistance and MaximumImageSampleDistance,
-   * and still renders use the minimum (full quality).
+   * distance) and computes one pixel per image sample distance along each
+   * axis, upsampled to the full image; that distance adapts to the
+   * allocated time between MinimumImageSampleDistance and
+   * MaximumImageSampleDistance, and still renders use the minimum (full
+   * quality). With it off, every render uses SampleDistance and
+   * ImageSampleDistance.
    */
   vtkSetClampMacro(InteractiveSampleDistance, double, 0.0, VTK_DOUBLE_MAX);
   vtkGetMacro(InteractiveSampleDistance, double);

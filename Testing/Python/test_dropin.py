@@ -190,24 +190,33 @@ def test_interactive_renders_are_coarser_and_the_still_render_after_them_is_full
     still = s.render()
     assert s.mapper.GetLastImageSampleDistance() == 1.0 and s.mapper.GetLastSampleDistance() == 0.5
     s.vol.SetAllocatedRenderTime(0.05, s.ren)  # what an interactor's desired update rate gives
-    s.mapper.AutoAdjustSampleDistancesOff()
-    s.mapper.SetImageSampleDistance(4.0)
     s.mapper.SetInteractiveSampleDistance(1.5)
+    s.mapper.SetMaximumImageSampleDistance(6.0)
     moving = s.render()
-    assert s.mapper.GetLastImageSampleDistance() == 4.0 and s.mapper.GetLastSampleDistance() == 1.5
+    assert s.mapper.GetLastSampleDistance() == 1.5
+    assert 1.0 < s.mapper.GetLastImageSampleDistance() <= 6.0  # starts at 2, then adapts
     assert moving.shape == still.shape
     assert not np.array_equal(moving, still)
     assert np.sqrt(np.mean((moving - still) ** 2)) < 0.08  # the same picture, coarser
-    # Auto-adjusted: the pixel spacing stays within its bounds.
-    s.mapper.AutoAdjustSampleDistancesOn()
-    s.mapper.SetMaximumImageSampleDistance(6.0)
     for _ in range(3):
         s.render()
         assert 1.0 <= s.mapper.GetLastImageSampleDistance() <= 6.0
     s.vol.SetAllocatedRenderTime(10.0, s.ren)
-    s.mapper.SetImageSampleDistance(1.0)
     assert np.array_equal(s.render(), still)
     assert s.mapper.GetLastImageSampleDistance() == 1.0
+
+
+def test_without_auto_adjustment_every_render_takes_the_set_distances():
+    s = Scene(volume_from_array(ball_image()), step_property(threshold=0.3, opacity=0.3, shade=True), 64, 64)
+    s.mapper.AutoAdjustSampleDistancesOff()
+    s.mapper.SetSampleDistance(0.5)
+    s.mapper.SetInteractiveSampleDistance(1.5)
+    s.mapper.SetImageSampleDistance(4.0)
+    for allocated in (0.05, 10.0):
+        s.vol.SetAllocatedRenderTime(allocated, s.ren)
+        s.render()
+        assert s.mapper.GetLastSampleDistance() == 0.5
+        assert s.mapper.GetLastImageSampleDistance() == 4.0
 
 
 def test_cell_scalars_render_as_samples_at_the_cell_centres():
