@@ -103,6 +103,7 @@ struct View
   // depthLength (a depth buffer, 0 at the near plane, 1 at the far one).
   const float* stopDepth = nullptr;
   double depthLength = 0.0;
+  double clipNear = 0.0, clipFar = 0.0; // the camera's clipping range (perspective)
 };
 
 /// How samples along a view ray combine. Composite is the paper's model;
@@ -962,6 +963,21 @@ private:
           iLo = std::min(iLo, i);
           iHi = std::max(iHi, i);
         }
+      }
+    }
+    if (view.stopDepth)
+    {
+      // Opaque geometry: depth d in [0, 1] is the eye depth
+      // 2 n f / (f + n - (2 d - 1)(f - n)); along the row plane t = depth * |d_j|.
+      const double n = view.clipNear, fa = view.clipFar;
+      const double len = 1.0 / glm::dot(f.T, P.dopW);
+      for (int i = iLo; i <= iHi; ++i)
+      {
+        const double z = 2.0 * view.stopDepth[static_cast<size_t>(j) * w + i] - 1.0;
+        const double eyeDepth = 2.0 * n * fa / (fa + n - z * (fa - n));
+        const double tStop = eyeDepth * len;
+        const int last = static_cast<int>(std::ceil((tStop - f.tMin) / dt)) - 1;
+        s.colLast[i] = std::min(s.colLast[i], last);
       }
     }
     if (iLo > iHi)

@@ -489,11 +489,12 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
   std::copy(volume->dims, volume->dims + 3, kv.dims);
   kernel.vol = &kv;
   kernel.tab = &impl.tables;
+  this->LastRenderIntermixed = false;
   const slitlight::View::Perspective persp = kernel.view.persp;
   kernel.view = view;
   kernel.view.persp = persp;
   kernel.view.persp.enabled = perspective;
-  if (depth && cam->GetParallelProjection())
+  if (depth && (cam->GetParallelProjection() || perspective))
   {
     // The depth at each computed pixel's centre.
     impl.depth.resize(static_cast<size_t>(cw) * ch);
@@ -506,8 +507,10 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
         impl.depth[static_cast<size_t>(j) * cw + i] = depth[static_cast<size_t>(y) * width + x];
       }
     }
+    this->LastRenderIntermixed = true;
     kernel.view.stopDepth = impl.depth.data();
     kernel.view.depthLength = frame.depthLength;
+    cam->GetClippingRange(kernel.view.clipNear, kernel.view.clipFar);
   }
   kernel.refl.diffuse = static_cast<float>(property->GetDiffuse(0));
   kernel.refl.specular = static_cast<float>(property->GetSpecular(0));
@@ -752,8 +755,7 @@ void vtkSlitLightVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   // so the image holds only what lies in front of it and goes on top.
   std::vector<float> depth;
   vtkRenderWindow* renWin = ren->GetRenderWindow();
-  const bool intermix = this->IntermixIntersectingGeometry && renWin &&
-    ren->GetActiveCamera()->GetParallelProjection();
+  const bool intermix = this->IntermixIntersectingGeometry && renWin;
   if (intermix)
   {
     const int* size = ren->GetSize();
@@ -808,7 +810,7 @@ void vtkSlitLightVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   int origin[2] = { 0, 0 };
   // With intermixing the image goes in front of everything (depth just
   // past the near plane); otherwise at the volume's centre, as VTK does.
-  const float requestedDepth = depth.empty() ? -1.0f : 1e-6f;
+  const float requestedDepth = this->LastRenderIntermixed ? 1e-6f : -1.0f;
   this->DisplayHelper->RenderTexture(vol, ren, size, size, size, origin, requestedDepth, tex);
 }
 

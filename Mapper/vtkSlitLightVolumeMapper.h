@@ -175,8 +175,10 @@ public:
    * does: in Render(), view rays stop at the surfaces already in the depth
    * buffer, so geometry in front hides the volume and the volume hides
    * geometry behind it. Light rays are not blocked by polygons (no shadows
-   * of geometry on the volume). Parallel projection only; RenderToImage()
-   * has no depth buffer and renders the volume alone.
+   * of geometry on the volume). With a perspective camera where the light
+   * falls back to the parallel view (see docs/model.md) the volume is drawn
+   * without intermixing. RenderToImage() has no depth buffer and renders
+   * the volume alone.
    */
   vtkSetClampMacro(IntermixIntersectingGeometry, vtkTypeBool, 0, 1);
   vtkGetMacro(IntermixIntersectingGeometry, vtkTypeBool);
@@ -230,6 +232,7 @@ protected:
   double LastSampleDistance = 0.0;
   double LastImageSampleDistance = 1.0;
   bool LastInteractive = false;
+  bool LastRenderIntermixed = false; // view rays stopped at the depth buffer
   bool LastRenderWasDirect = true;
   double LastRenderTime = 0.0;
   bool LastRenderAborted = false;

@@ -114,8 +114,8 @@ def test_unshaded_unshadowed_image_matches_the_fixed_point_mapper(azimuth):
         assert np.sqrt(np.mean((wrong - theirs)[inner].astype(float) ** 2)) > 2.0
 
 
-@pytest.mark.parametrize("azimuth", [0.0, 180.0])
-def test_opaque_plane_through_the_volume_is_intermixed(azimuth):
+@pytest.mark.parametrize("azimuth, parallel", [(0.0, True), (180.0, True), (0.0, False), (180.0, False)])
+def test_opaque_plane_through_the_volume_is_intermixed(azimuth, parallel):
     # A semi-transparent cube cut by an opaque polygon at y = 11.5, seen from
     # the front and from the back. Where the polygon is, the window must show
     # the near half of the volume composited over the polygon; elsewhere the
@@ -127,6 +127,10 @@ def test_opaque_plane_through_the_volume_is_intermixed(azimuth):
 
     s = Scene(volume_from_array(np.ones((24, 24, 24), np.float32)), step_property(threshold=0.5, opacity=0.05), 64, 64)
     s.mapper.SetDensityWindow(0.0, 1.0)
+    if not parallel:
+        s.cam.ParallelProjectionOff()
+        s.cam.SetViewAngle(60.0)
+        s.cam.SetPosition(s.centre[0], s.centre[1] - 50.0, s.centre[2])
     s.cam.Azimuth(azimuth)
     s.win.SetMultiSamples(0)  # polygon edges cover whole pixels or none
     plate = vtkPlaneSource()
