@@ -150,6 +150,7 @@ struct Plane
   int k0 = 0, k1 = 0;
   float f = 0.0f;
   double z = 0.0; // index z of the plane
+  bool free = false; // a tilted plane (perspective): each sample finds its own slices
 
   /// Density at in-plane index (x, y), or -1 outside the volume.
   float Density(double x, double y) const
@@ -468,7 +469,7 @@ private:
       }
       const double b = rays.Position(r, a);
       const glm::dvec3 p = alongDepth ? this->At(base, b, a) : this->At(base, a, b);
-      this->AbsorbRay(rays, r, plane.Density(p.x, p.y), step);
+      this->AbsorbRay(rays, r, plane.free ? this->DensityAt(p) : plane.Density(p.x, p.y), step);
     }
   }
 
@@ -861,41 +862,38 @@ public:
   /// (the light ahead of the samples, within 45 degrees, as SinglePass).
   bool PerspectiveSinglePass() const
   {
-    if (!opt.shadows)
-    {
-      return true;
-    }
     for (int j = 0; j < view.height; ++j)
     {
-      const FanPlane f = this->FanPlaneOf(j);
-      if (f.tMax <= f.tMin)
-      {
-        continue;
-      }
-      if (!f.light.positional)
-      {
-        if (!(f.light.direction.y >= std::abs(f.light.direction.x)))
-        {
-          return false;
-        }
-        continue;
-      }
-      const double ahead = f.tMin - f.light.position.y;
-      const double sLo = f.slope0, sHi = f.slope0 + (view.width - 1) * f.slopeStep;
-      double side = 0.0;
-      for (double t : { f.tMin, f.tMax })
-      {
-        for (double sl : { sLo, sHi })
-        {
-          side = std::max(side, std::abs(sl * t - f.light.position.x) - (t - f.tMin));
-        }
-      }
-      if (!(ahead > 0.0 && ahead >= side))
+      if (!this->FanSinglePass(this->FanPlaneOf(j)))
       {
         return false;
       }
     }
     return true;
+  }
+
+  /// One row's test for PerspectiveSinglePass.
+  bool FanSinglePass(const FanPlane& f) const
+  {
+    if (!opt.shadows || f.tMax <= f.tMin)
+    {
+      return true;
+    }
+    if (!f.light.positional)
+    {
+      return f.light.direction.y >= std::abs(f.light.direction.x);
+    }
+    const double ahead = f.tMin - f.light.position.y;
+    const double sLo = f.slope0, sHi = f.slope0 + (view.width - 1) * f.slopeStep;
+    double side = 0.0;
+    for (double t : { f.tMin, f.tMax })
+    {
+      for (double sl : { sLo, sHi })
+      {
+        side = std::max(side, std::abs(sl * t - f.light.position.x) - (t - f.tMin));
+      }
+    }
+    return ahead > 0.0 && ahead >= side;
   }
 
 private:
@@ -992,7 +990,47 @@ private:
     const double sLo = f.slope0 + iLo * f.slopeStep, sHi = f.slope0 + iHi * f.slopeStep;
     const double uLo = std::min(sLo * f.tMin, sLo * f.tMax), uHi = std::max(sHi * f.tMin, sHi * f.tMax);
     const double spacing = std::max(f.slopeStep * f.tMax, 1e-12);
-    if (opt.shadows)
+    // A light the front-to-back pass cannot carry (beside, inside, behind):
+    // the light reaching the plane is first swept out from the slit on a
+    // Cartesian grid of the plane (columns `spacing` apart, the same depth
+    // rows), as in a parallel view, then read at each sample.
+    const bool single = this->FanSinglePass(f);
+    const int nU = single ? 0 : static_cast<int>(std::ceil((uHi - uLo) / spacing)) + 1;
+    if (opt.shadows && !single)
+    {
+      Renderer grid = *this;
+      grid.view.persp.enabled = false;
+      grid.view.width = nU;
+      grid.view.du = spacing;
+      grid.view.tMin = f.tMin;
+      grid.view.tMax = f.tMin + (nT - 1) * dt;
+      grid.view.colStep = spacing * rIdx;
+      grid.view.depthStep = tIdx;
+      grid.light = f.light;
+      grid.light.position.x -= uLo;
+      detail::Plane tilted;
+      tilted.vol = vol;
+      tilted.free = true;
+      s.field.assign(static_cast<size_t>(nT) * nU, 1.0f);
+      grid.SweepLight(tilted, eye + uLo * rIdx, nT, 0, nU - 1, s);
+    }
+    auto lightAt = [&](int k, double u, double t) {
+      if (!opt.shadows)
+      {
+        return 1.0f;
+      }
+      if (single)
+      {
+        return rays.Light(t, u);
+      }
+      const double c = std::min(std::max((u - uLo) / spacing, 0.0), nU - 1.0);
+      const int c0 = std::min(static_cast<int>(c), std::max(nU - 2, 0));
+      const int c1 = std::min(c0 + 1, nU - 1);
+      const float fr = static_cast<float>(c - c0);
+      const float* row = &s.field[static_cast<size_t>(k) * nU];
+      return row[c0] + (row[c1] - row[c0]) * fr;
+    };
+    if (opt.shadows && single)
     {
       if (f.light.positional)
       {
@@ -1060,7 +1098,7 @@ private:
         {
           smp.scattering = alpha * colour;
         }
-        const float incident = opt.shadows ? rays.Light(t, u) : 1.0f;
+        const float incident = lightAt(k, u, t);
         auto gradient = [&]() {
           return glm::vec3(gradientToPlane * glm::dvec3(plane.Gradient(p.x, p.y)));
         };
@@ -1075,7 +1113,7 @@ private:
       {
         break;
       }
-      if (opt.shadows)
+      if (opt.shadows && single)
       {
         for (int r = 0; r < rays.count; ++r)
         {
@@ -1099,6 +1137,13 @@ private:
       px[2] = s.color[3 * i + 2];
       px[3] = 1.0f - s.viewT[i];
     }
+  }
+
+  /// The density at index point p (-1 outside), for tilted planes.
+  float DensityAt(const glm::dvec3& p) const
+  {
+    detail::Plane plane;
+    return this->PlaneAt(p.z, plane) ? plane.Density(p.x, p.y) : -1.0f;
   }
 
   /// The slice plane at index height z (false: outside the volume).

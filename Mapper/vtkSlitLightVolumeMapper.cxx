@@ -442,10 +442,10 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
     kernel.view = view;
     SetUpPerspective(cam, static_cast<double>(cw) / ch, impl.source.indexToWorld,
       impl.source.dims, light, kernel.view.persp);
-    perspective = blend == slitlight::Blend::Composite && kernel.PerspectiveSinglePass();
+    perspective = blend == slitlight::Blend::Composite;
     if (!perspective && !this->WarnedPerspective)
     {
-      vtkWarningMacro("This light placement (or blend mode) is not yet rendered in exact "
+      vtkWarningMacro("Blend modes other than composite are not yet rendered in exact "
                       "perspective: the equivalent parallel view is rendered.");
       this->WarnedPerspective = true;
     }

@@ -87,22 +87,49 @@ def test_perspective_differs_from_parallel_as_the_camera_predicts():
     assert w[40, 40] == pytest.approx(1 - 0.95 ** 20, rel=0.05)
 
 
-def test_a_light_placement_not_yet_exact_in_perspective_falls_back_with_one_warning():
-    ren, vol, m = voxel_scene()
+@pytest.mark.parametrize("degrees", [20.0, 60.0])
+def test_a_side_light_casts_its_shadow_where_the_geometry_puts_it_in_perspective(degrees):
+    # An opaque block (x 20..28, y 30..32) before a plate (y 40..41), lit by a
+    # directional light `degrees` off the view direction: within 45 degrees
+    # one front-to-back pass carries the light, beyond it the light is swept
+    # across the plane first. On the image's middle row the shadow's edges
+    # are the projections of x = 19.5 + 8 tan and 28.5 + 10 tan on the plate.
+    from test_physics import directional, edges
+
+    a = np.zeros((12, 48, 64), np.float32)
+    a[:, 30:33, 20:29] = 1.0
+    a[:, 40:42, :] = 1.0
+    ren, win = scenes.make_renderer(96, 16)
+    vol, m = scenes.volume_actor(volume_from_array(a), step_property(threshold=0.5, opacity=1.0))
+    m.SetSampleDistance(0.5)
+    ren.AddVolume(vol)
+    _keep.append((ren, win, vol, m))
     cam = ren.GetActiveCamera()
-    cam.SetFocalPoint(10.0, 10.0, 10.0)
-    cam.SetPosition(10.0, -30.0, 10.0)
+    cam.SetFocalPoint(36.0, 24.0, 5.5)
+    cam.SetPosition(36.0, -40.0, 5.5)
     cam.SetViewUp(0.0, 0.0, 1.0)
     cam.ParallelProjectionOff()
-    scenes.add_light(ren, position=(-40.0, 10.0, 10.0))  # beside the volume
+    cam.SetViewAngle(16.0)
+    th = math.radians(degrees)
+    directional(ren, (math.sin(th), math.cos(th), 0.0))
     warnings = []
     m.AddObserver(vtkCommand.WarningEvent, lambda o, e: warnings.append(e))
-    first = scenes.image_to_numpy(m.RenderToImage(ren, vol))
-    m.RenderToImage(ren, vol)
-    assert len(warnings) == 1
-    cam.ParallelProjectionOn()
-    cam.SetParallelScale(cam.GetDistance() * math.tan(math.radians(cam.GetViewAngle() / 2)))
-    assert np.array_equal(first, scenes.image_to_numpy(m.RenderToImage(ren, vol)))
+    img = scenes.image_to_numpy(m.RenderToImage(ren, vol))
+    assert not warnings
+    row = img[8, :, 0]
+    t = math.tan(th)
+    # The plate is seen at its first samples, y = 40.
+    x0, _ = projected(ren, (19.5 + 8 * t, 40.0, 5.5), 96, 16)
+    x1, _ = projected(ren, (28.5 + 10 * t, 40.0, 5.5), 96, 16)
+    xb, _ = projected(ren, (28.5, 30.0, 5.5), 96, 16)  # the block hides the plate left of this
+    lit = row[int(x1) + 4]
+    assert lit > 0.3
+    start = int(math.ceil(xb))
+    found = [start + e + 0.5 for e in edges(row[start:], lit, 0.0)]
+    expected = ([x0] if x0 > xb + 1 else []) + [x1]  # the left edge may lie behind the block
+    assert len(found) >= len(expected)
+    for f, x in zip(found, expected):
+        assert f == pytest.approx(x, abs=0.75)
 
 
 @pytest.mark.skipif(not os.environ.get("DISPLAY"), reason="needs an X display (run under xvfb-run)")
