@@ -257,3 +257,44 @@ def test_one_component_of_a_multi_component_array_is_selected_by_the_weights():
     prop.SetComponentWeight(0, 1.0)  # two components weighted: refused
     assert s.mapper.RenderToImage(s.ren, s.vol) is None
     assert errors.messages and "components" in errors.messages[-1]
+
+
+@pytest.mark.parametrize(
+    "dtype", ["int8", "uint8", "int16", "uint16", "int32", "uint32", "int64", "uint64", "float32", "float64"]
+)
+def test_every_numeric_scalar_type_renders_the_same_image(dtype):
+    # Values 0..100 (shifted to -50..50 for signed types) with the window and
+    # transfer functions shifted alike: the same densities, the same image.
+    base = np.rint(ball_image() * 100.0)
+    signed = np.dtype(dtype).kind in "if"
+    offset = -50.0 if signed else 0.0
+    a = (base + offset).astype(dtype)
+    prop = step_property(threshold=30.0 + offset, opacity=0.3, shade=True, lo=offset, hi=100.0 + offset)
+    s = Scene(volume_from_array(a), prop, 32, 32)
+    s.mapper.SetDensityWindow(offset, 100.0 + offset)
+    img = s.render()
+    ref_prop = step_property(threshold=30.0, opacity=0.3, shade=True, lo=0.0, hi=100.0)
+    ref = Scene(volume_from_array(base.astype(np.float32)), ref_prop, 32, 32)
+    ref.mapper.SetDensityWindow(0.0, 100.0)
+    np.testing.assert_allclose(img, ref.render(), atol=1e-6)
+    assert img[..., 3].max() > 0.5
+
+
+def test_select_scalar_array_renders_the_named_array():
+    from vtkmodules.util.numpy_support import numpy_to_vtk
+
+    a = ball_image()
+    img = volume_from_array(np.zeros_like(a))  # the active scalars: empty
+    other = numpy_to_vtk(a.ravel(), deep=1)
+    other.SetName("density2")
+    img.GetPointData().AddArray(other)
+    prop = step_property(threshold=0.3, opacity=0.3)
+    s = Scene(img, prop, 32, 32)
+    s.mapper.SetDensityWindow(0.0, 1.0)
+    assert s.render()[..., 3].max() == 0.0
+    s.mapper.SetScalarModeToUsePointFieldData()
+    s.mapper.SelectScalarArray("density2")
+    chosen = s.render()
+    ref = Scene(volume_from_array(a), prop, 32, 32)
+    ref.mapper.SetDensityWindow(0.0, 1.0)
+    np.testing.assert_array_equal(chosen, ref.render())
