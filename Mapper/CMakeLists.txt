@@ -3,6 +3,7 @@ set(classes
   vtkSlitLightHeadPhantom)
 set(private_headers
   SlitLightKernel.h
+  SlitLightPerspective.h
   SlitLightRays.h
   SlitLightRegion.h
   SlitLightImage.h

@@ -1,0 +1,338 @@
+// SlitLightPerspective.h: exact perspective for the slit-light kernel.
+//
+// Every image row's rays lie in one plane through the eye, spanned by the
+// camera's right vector and the row's centre ray T. In that plane column i's
+// ray runs u = (slope0 + i slopeStep) t, and the slit light is the point
+// where the line through the light along the view-up crosses the plane, so
+// the paper's one-plane-one-row traversal applies unchanged: front to back,
+// line of samples by line of samples, with the light rays followed exactly.
+// Included at the end of SlitLightKernel.h.
+#ifndef SlitLightPerspective_h
+#define SlitLightPerspective_h
+
+namespace slitlight
+{
+
+inline Renderer::FanPlane Renderer::FanPlaneOf(int j) const
+{
+  const View::Perspective& P = view.persp;
+  FanPlane f;
+  const double y = (2.0 * j + 1.0) / view.height - 1.0;
+  const glm::dvec3 d = P.dopW + y * P.tanH * P.upW;
+  const double len = glm::length(d);
+  f.T = d / len;
+  f.N = glm::normalize(glm::cross(P.rightW, f.T));
+  f.slope0 = (1.0 / view.width - 1.0) * P.tanW / len;
+  f.slopeStep = 2.0 / view.width * P.tanW / len;
+  f.tMin = VTK_SLIT_INF;
+  f.tMax = -VTK_SLIT_INF;
+  for (const glm::dvec3& c : P.corners)
+  {
+    const double t = glm::dot(c - P.eyeW, f.T);
+    f.tMin = std::min(f.tMin, t);
+    f.tMax = std::max(f.tMax, t);
+  }
+  f.tMin = std::max(f.tMin, 1e-6 * std::max(std::abs(f.tMax), 1.0));
+  f.light = light;
+  if (P.positional)
+  {
+    // Where the slit (the line through the light along the view-up) crosses the plane.
+    const double along = glm::dot(P.upW, f.N);
+    const double sh = std::abs(along) > 1e-12 ? -glm::dot(P.point - P.eyeW, f.N) / along : 0.0;
+    const glm::dvec3 q = P.point + sh * P.upW - P.eyeW;
+    f.light.positional = true;
+    f.light.position = glm::dvec2(glm::dot(q, P.rightW), glm::dot(q, f.T));
+  }
+  else
+  {
+    glm::dvec2 w(glm::dot(P.travel, P.rightW), glm::dot(P.travel, f.T));
+    const double wl = glm::length(w);
+    f.light.positional = false;
+    f.light.direction = wl > 0.0 ? w / wl : glm::dvec2(0.0, 1.0);
+  }
+  return f;
+}
+
+/// True when every perspective row can be lit in one front-to-back pass
+/// (the light ahead of the samples, within 45 degrees, as SinglePass).
+inline bool Renderer::PerspectiveSinglePass() const
+{
+  for (int j = 0; j < view.height; ++j)
+  {
+    if (!this->FanSinglePass(this->FanPlaneOf(j)))
+    {
+      return false;
+    }
+  }
+  return true;
+}
+
+/// One row's test for PerspectiveSinglePass.
+inline bool Renderer::FanSinglePass(const FanPlane& f) const
+{
+  if (!opt.shadows || f.tMax <= f.tMin)
+  {
+    return true;
+  }
+  if (!f.light.positional)
+  {
+    return f.light.direction.y >= std::abs(f.light.direction.x);
+  }
+  const double ahead = f.tMin - f.light.position.y;
+  const double sLo = f.slope0, sHi = f.slope0 + (view.width - 1) * f.slopeStep;
+  double side = 0.0;
+  for (double t : { f.tMin, f.tMax })
+  {
+    for (double sl : { sLo, sHi })
+    {
+      side = std::max(side, std::abs(sl * t - f.light.position.x) - (t - f.tMin));
+    }
+  }
+  return ahead > 0.0 && ahead >= side;
+}
+
+/// A perspective row: section 3.3's front-to-back pass over a plane
+/// through the eye. The samples of column i at depth t lie on its ray,
+/// u = (slope0 + i slopeStep) t; the light rays are followed as in a
+/// parallel plane, in the plane's own (u, t) frame.
+template <bool Shade>
+void Renderer::FanRow(int j, float* out, Scratch& s) const
+{
+  const View::Perspective& P = view.persp;
+  const FanPlane f = this->FanPlaneOf(j);
+  const int w = view.width;
+  if (!(f.tMax > f.tMin))
+  {
+    return;
+  }
+  const double dt = view.dt;
+  const int nT = std::max(1, static_cast<int>(std::ceil((f.tMax - f.tMin) / dt)) + 1);
+  const glm::dvec3 eye = P.worldToIndex * P.eyeW + P.worldToIndexOffset;
+  const glm::dvec3 rIdx = P.worldToIndex * P.rightW, tIdx = P.worldToIndex * f.T;
+  auto at = [&](double u, double t) { return eye + u * rIdx + t * tIdx; };
+  glm::dmat3 basisT; // rows: right, T, N
+  basisT[0] = glm::dvec3(P.rightW.x, f.T.x, f.N.x);
+  basisT[1] = glm::dvec3(P.rightW.y, f.T.y, f.N.y);
+  basisT[2] = glm::dvec3(P.rightW.z, f.T.z, f.N.z);
+  const glm::dmat3 gradientToPlane = basisT * P.gradientToWorld;
+
+  // Samples of each column inside the volume, by a slab test in 3D.
+  s.colFirst.assign(w, 1);
+  s.colLast.assign(w, 0);
+  int iLo = w, iHi = -1;
+  for (int i = 0; i < w; ++i)
+  {
+    const double sl = f.slope0 + i * f.slopeStep;
+    const glm::dvec3 dir = tIdx + sl * rIdx;
+    double lo = f.tMin, hi = f.tMax;
+    for (int a = 0; a < 3; ++a)
+    {
+      const double maxIdx = vol->dims[a] - 1 + (vol->dims[a] == 1 ? 0.5 : 0.0);
+      const double minIdx = vol->dims[a] == 1 ? -0.5 : 0.0;
+      if (std::abs(dir[a]) < 1e-300)
+      {
+        if (eye[a] < minIdx || eye[a] > maxIdx)
+        {
+          lo = 1.0;
+          hi = 0.0;
+        }
+        continue;
+      }
+      double t0 = (minIdx - eye[a]) / dir[a], t1 = (maxIdx - eye[a]) / dir[a];
+      if (t0 > t1)
+      {
+        std::swap(t0, t1);
+      }
+      lo = std::max(lo, t0);
+      hi = std::min(hi, t1);
+    }
+    if (lo <= hi)
+    {
+      s.colFirst[i] = std::max(0, static_cast<int>(std::ceil((lo - f.tMin) / dt - 1e-9)));
+      s.colLast[i] = std::min(nT - 1, static_cast<int>(std::floor((hi - f.tMin) / dt + 1e-9)));
+      if (s.colFirst[i] <= s.colLast[i])
+      {
+        iLo = std::min(iLo, i);
+        iHi = std::max(iHi, i);
+      }
+    }
+  }
+  if (view.stopDepth)
+  {
+    // Opaque geometry: depth d in [0, 1] is the eye depth
+    // 2 n f / (f + n - (2 d - 1)(f - n)); along the row plane t = depth * |d_j|.
+    const double n = view.clipNear, fa = view.clipFar;
+    const double len = 1.0 / glm::dot(f.T, P.dopW);
+    for (int i = iLo; i <= iHi; ++i)
+    {
+      const double z = 2.0 * view.stopDepth[static_cast<size_t>(j) * w + i] - 1.0;
+      const double eyeDepth = 2.0 * n * fa / (fa + n - z * (fa - n));
+      const double tStop = eyeDepth * len;
+      const int last = static_cast<int>(std::ceil((tStop - f.tMin) / dt)) - 1;
+      s.colLast[i] = std::min(s.colLast[i], last);
+    }
+  }
+  if (iLo > iHi)
+  {
+    return;
+  }
+  s.viewT.assign(w, 1.0f);
+  s.color.assign(3 * static_cast<size_t>(w), 0.0f);
+
+  // ABSORP_PATH1: rays covering the row's samples, at most one far column apart.
+  RayBundle& rays = s.rays;
+  const double sLo = f.slope0 + iLo * f.slopeStep, sHi = f.slope0 + iHi * f.slopeStep;
+  const double uLo = std::min(sLo * f.tMin, sLo * f.tMax), uHi = std::max(sHi * f.tMin, sHi * f.tMax);
+  const double spacing = std::max(f.slopeStep * f.tMax, 1e-12);
+  // A light the front-to-back pass cannot carry (beside, inside, behind):
+  // the light reaching the plane is first swept out from the slit on a
+  // Cartesian grid of the plane (columns `spacing` apart, the same depth
+  // rows), as in a parallel view, then read at each sample.
+  const bool single = this->FanSinglePass(f);
+  const int nU = single ? 0 : static_cast<int>(std::ceil((uHi - uLo) / spacing)) + 1;
+  if (opt.shadows && !single)
+  {
+    Renderer grid = *this;
+    grid.view.persp.enabled = false;
+    grid.view.width = nU;
+    grid.view.du = spacing;
+    grid.view.tMin = f.tMin;
+    grid.view.tMax = f.tMin + (nT - 1) * dt;
+    grid.view.colStep = spacing * rIdx;
+    grid.view.depthStep = tIdx;
+    grid.light = f.light;
+    grid.light.position.x -= uLo;
+    detail::Plane tilted;
+    tilted.vol = vol;
+    tilted.free = true;
+    s.field.assign(static_cast<size_t>(nT) * nU, 1.0f);
+    grid.SweepLight(tilted, eye + uLo * rIdx, nT, 0, nU - 1, s);
+  }
+  auto lightAt = [&](int k, double u, double t) {
+    if (!opt.shadows)
+    {
+      return 1.0f;
+    }
+    if (single)
+    {
+      return rays.Light(t, u);
+    }
+    const double c = std::min(std::max((u - uLo) / spacing, 0.0), nU - 1.0);
+    const int c0 = std::min(static_cast<int>(c), std::max(nU - 2, 0));
+    const int c1 = std::min(c0 + 1, nU - 1);
+    const float fr = static_cast<float>(c - c0);
+    const float* row = &s.field[static_cast<size_t>(k) * nU];
+    return row[c0] + (row[c1] - row[c0]) * fr;
+  };
+  if (opt.shadows && single)
+  {
+    if (f.light.positional)
+    {
+      const double uL = f.light.position.x, tL = f.light.position.y;
+      double lo = VTK_SLIT_INF, hi = -VTK_SLIT_INF;
+      for (double t : { f.tMin, f.tMax })
+      {
+        for (double u : { uLo, uHi })
+        {
+          lo = std::min(lo, (u - uL) / (t - tL));
+          hi = std::max(hi, (u - uL) / (t - tL));
+        }
+      }
+      rays.Diverging(tL, uL, lo, hi, f.tMax, spacing);
+    }
+    else
+    {
+      rays.Parallel(f.light.direction.x / f.light.direction.y, f.tMin, f.tMax, uLo, uHi, spacing);
+    }
+  }
+
+  detail::Plane plane;
+  const float term = opt.termination;
+  const double unit = tab->unitDistance;
+  for (int k = 0; k < nT; ++k)
+  {
+    const double t = f.tMin + k * dt;
+    bool anyOpen = false;
+    for (int i = iLo; i <= iHi; ++i)
+    {
+      const bool open = detail::Open(s.viewT[i], term);
+      anyOpen = anyOpen || (open && k <= s.colLast[i]);
+      if (k < s.colFirst[i] || k > s.colLast[i] || !open)
+      {
+        continue;
+      }
+      const double sl = f.slope0 + i * f.slopeStep;
+      const double u = sl * t;
+      const glm::dvec3 p = at(u, t);
+      if (!this->PlaneAt(p.z, plane))
+      {
+        continue;
+      }
+      const float d = plane.Density(p.x, p.y);
+      if (d < 0.0f)
+      {
+        continue;
+      }
+      const int idx = tab->Index(d);
+      if (tab->empty[idx])
+      {
+        continue;
+      }
+      // The step along this column's ray is longer than dt by its slope.
+      const double ds = dt * std::sqrt(1.0 + sl * sl);
+      const float alpha = 1.0f - detail::LightTransmittance(*tab, idx, static_cast<float>(ds));
+      const float* c = &tab->color[3 * idx];
+      const glm::vec3 colour(c[0], c[1], c[2]);
+      detail::Sample smp{ alpha, glm::vec3(0.0f), alpha * colour };
+      if (tab->explicitScattering)
+      {
+        smp.scattering = glm::vec3(tab->scatteringPerUnit[idx] * static_cast<float>(ds / unit));
+      }
+      else
+      {
+        smp.scattering = alpha * colour;
+      }
+      const float incident = lightAt(k, u, t);
+      auto gradient = [&]() {
+        return glm::vec3(gradientToPlane * glm::dvec3(plane.Gradient(p.x, p.y)));
+      };
+      const glm::vec3 V = glm::vec3(glm::normalize(glm::dvec3(-sl, -1.0, 0.0)));
+      const glm::vec3 e = detail::Emission<Shade>(smp, incident, f.light, refl, gradient, V, u, t);
+      s.color[3 * i] += s.viewT[i] * e.x;
+      s.color[3 * i + 1] += s.viewT[i] * e.y;
+      s.color[3 * i + 2] += s.viewT[i] * e.z;
+      s.viewT[i] *= 1.0f - alpha;
+    }
+    if (!anyOpen)
+    {
+      break;
+    }
+    if (opt.shadows && single)
+    {
+      for (int r = 0; r < rays.count; ++r)
+      {
+        if (rays.T[r] <= 0.0f)
+        {
+          continue;
+        }
+        const glm::dvec3 p = at(rays.Position(r, t), t);
+        if (this->PlaneAt(p.z, plane))
+        {
+          this->AbsorbRay(rays, r, plane.Density(p.x, p.y), dt);
+        }
+      }
+    }
+  }
+  for (int i = iLo; i <= iHi; ++i)
+  {
+    float* px = out + 4 * static_cast<size_t>(i);
+    px[0] = s.color[3 * i];
+    px[1] = s.color[3 * i + 1];
+    px[2] = s.color[3 * i + 2];
+    px[3] = 1.0f - s.viewT[i];
+  }
+}
+
+} // namespace slitlight
+
+#endif
