@@ -4,6 +4,7 @@ set(classes
 set(private_headers
   SlitLightKernel.h
   SlitLightPerspective.h
+  SlitLightProjection.h
   SlitLightRays.h
   SlitLightRegion.h
   SlitLightImage.h
