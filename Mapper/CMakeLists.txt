@@ -10,10 +10,12 @@ set(private_headers
   SlitLightImage.h
   SlitLightVolumePrep.h
   SlitLightGeometry.h
-  SlitLightTables.h)
+  SlitLightTables.h
+  SlitLightPrepared.h
+  SlitLightReslice.h)
 
 vtk_module_add_module(SlitLight::vtkSlitLight
   CLASSES ${classes}
-  SOURCES SlitLightGeometry.cxx SlitLightTables.cxx
+  SOURCES SlitLightGeometry.cxx SlitLightReslice.cxx SlitLightTables.cxx
   PRIVATE_HEADERS ${private_headers})
 vtk_module_link(SlitLight::vtkSlitLight PRIVATE glm::glm)

@@ -153,4 +153,57 @@ Light Headlight()
   l.color = glm::vec3(1.0f);
   return l;
 }
+
+/// The kernel's perspective camera: VTK's camera frame, the view angle, the
+/// volume's index <-> world maps and corners, and the slit light in world
+/// coordinates (none: a headlight along the view).
+void SetUpPerspective(vtkCamera* cam, double aspect, const double indexToWorld[16],
+  const int dims[3], vtkLight* light, slitlight::View::Perspective& P)
+{
+  vtkMatrix4x4* vt = cam->GetViewTransformMatrix(); // rows: right, up, -dop
+  for (int a = 0; a < 3; ++a)
+  {
+    P.rightW[a] = vt->GetElement(0, a);
+    P.upW[a] = vt->GetElement(1, a);
+    P.dopW[a] = -vt->GetElement(2, a);
+  }
+  const double* eye = cam->GetPosition();
+  P.eyeW = glm::dvec3(eye[0], eye[1], eye[2]);
+  const double half = std::tan(vtkMath::RadiansFromDegrees(cam->GetViewAngle()) / 2.0);
+  P.tanH = cam->GetUseHorizontalViewAngle() ? half / aspect : half;
+  P.tanW = P.tanH * aspect;
+  vtkNew<vtkMatrix4x4> w2i;
+  w2i->DeepCopy(indexToWorld);
+  w2i->Invert();
+  for (int r = 0; r < 3; ++r)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      P.worldToIndex[c][r] = w2i->GetElement(r, c);
+      P.gradientToWorld[r][c] = w2i->GetElement(r, c); // the transpose
+    }
+    P.worldToIndexOffset[r] = w2i->GetElement(r, 3);
+  }
+  for (int c = 0; c < 8; ++c)
+  {
+    const double idx[3] = { (c & 1) ? dims[0] - 1.0 : 0.0, (c & 2) ? dims[1] - 1.0 : 0.0,
+      (c & 4) ? dims[2] - 1.0 : 0.0 };
+    for (int r = 0; r < 3; ++r)
+    {
+      P.corners[c][r] = indexToWorld[4 * r + 3] + indexToWorld[4 * r] * idx[0] +
+        indexToWorld[4 * r + 1] * idx[1] + indexToWorld[4 * r + 2] * idx[2];
+    }
+  }
+  P.positional = light && light->GetPositional();
+  if (!light)
+  {
+    P.travel = P.dopW;
+    return;
+  }
+  double pos[3], focal[3];
+  light->GetTransformedPosition(pos);
+  light->GetTransformedFocalPoint(focal);
+  P.point = glm::dvec3(pos[0], pos[1], pos[2]);
+  P.travel = glm::dvec3(focal[0], focal[1], focal[2]) - P.point;
+}
 }

@@ -40,6 +40,12 @@ Light PlaneLight(const ImageFrame& frame, vtkLight* light, bool& offPlane);
 
 /// A directional headlight of intensity 1 along the direction of projection.
 Light Headlight();
+
+/// The kernel's perspective camera: VTK's camera frame, the view angle, the
+/// volume's index <-> world maps and corners, and the slit light in world
+/// coordinates (none: a headlight along the view).
+void SetUpPerspective(vtkCamera* cam, double aspect, const double indexToWorld[16],
+  const int dims[3], vtkLight* light, View::Perspective& P);
 }
 
 #endif

@@ -3,6 +3,8 @@
 #include "SlitLightGeometry.h"
 #include "SlitLightImage.h"
 #include "SlitLightKernel.h"
+#include "SlitLightPrepared.h"
+#include "SlitLightReslice.h"
 #include "SlitLightTables.h"
 #include "SlitLightVolumePrep.h"
 
@@ -11,7 +13,6 @@
 #include "vtkDataArray.h"
 #include "vtkFloatArray.h"
 #include "vtkImageData.h"
-#include "vtkImageReslice.h"
 #include "vtkLight.h"
 #include "vtkLightCollection.h"
 #include "vtkMath.h"
@@ -28,7 +29,6 @@
 #include "vtkSMPThreadLocal.h"
 #include "vtkSMPTools.h"
 #include "vtkTimerLog.h"
-#include "vtkUnsignedCharArray.h"
 #include "vtkVolume.h"
 #include "vtkVolumeProperty.h"
 
@@ -41,93 +41,6 @@ vtkCxxSetObjectMacro(vtkSlitLightVolumeMapper, ScatteringFunction, vtkPiecewiseF
 
 namespace
 {
-/// A normalized density volume with its gradients and its index -> world map.
-struct Prepared
-{
-  std::vector<float> density, gradient;
-  int dims[3] = { 0, 0, 0 };
-  double indexToWorld[16];
-  double toSource[16] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1 }; // index -> input index
-  vtkMTimeType builtFrom = 0; // the modification time of what it was built from
-};
-
-/// Runs fn(b, e) over [first, last) with vtkSMPTools, on `threads` threads (0: default).
-template <typename Fn>
-void ParallelFor(int threads, vtkIdType first, vtkIdType last, vtkIdType grain, Fn&& fn)
-{
-  auto run = [&]() { vtkSMPTools::For(first, last, grain, fn); };
-  if (threads > 0)
-  {
-    vtkSMPTools::LocalScope(vtkSMPTools::Config{ threads }, run);
-  }
-  else
-  {
-    run();
-  }
-}
-
-void ComputeGradients(Prepared& v, int threads)
-{
-  v.gradient.resize(3 * v.density.size());
-  ParallelFor(threads, 0, v.dims[2], 1, [&](vtkIdType b, vtkIdType e) {
-    slitlight::CentralDifferences(v.density.data(), v.dims, v.gradient.data(), static_cast<int>(b),
-      static_cast<int>(e));
-  });
-}
-
-/// The kernel's perspective camera: VTK's camera frame, the view angle, the
-/// volume's index <-> world maps and corners, and the slit light in world
-/// coordinates (none: a headlight along the view).
-void SetUpPerspective(vtkCamera* cam, double aspect, const double indexToWorld[16],
-  const int dims[3], vtkLight* light, slitlight::View::Perspective& P)
-{
-  vtkMatrix4x4* vt = cam->GetViewTransformMatrix(); // rows: right, up, -dop
-  for (int a = 0; a < 3; ++a)
-  {
-    P.rightW[a] = vt->GetElement(0, a);
-    P.upW[a] = vt->GetElement(1, a);
-    P.dopW[a] = -vt->GetElement(2, a);
-  }
-  const double* eye = cam->GetPosition();
-  P.eyeW = glm::dvec3(eye[0], eye[1], eye[2]);
-  const double half = std::tan(vtkMath::RadiansFromDegrees(cam->GetViewAngle()) / 2.0);
-  P.tanH = cam->GetUseHorizontalViewAngle() ? half / aspect : half;
-  P.tanW = P.tanH * aspect;
-  vtkNew<vtkMatrix4x4> w2i;
-  w2i->DeepCopy(indexToWorld);
-  w2i->Invert();
-  for (int r = 0; r < 3; ++r)
-  {
-    for (int c = 0; c < 3; ++c)
-    {
-      P.worldToIndex[c][r] = w2i->GetElement(r, c);
-      P.gradientToWorld[r][c] = w2i->GetElement(r, c); // the transpose
-    }
-    P.worldToIndexOffset[r] = w2i->GetElement(r, 3);
-  }
-  for (int c = 0; c < 8; ++c)
-  {
-    const double idx[3] = { (c & 1) ? dims[0] - 1.0 : 0.0, (c & 2) ? dims[1] - 1.0 : 0.0,
-      (c & 4) ? dims[2] - 1.0 : 0.0 };
-    for (int r = 0; r < 3; ++r)
-    {
-      P.corners[c][r] = indexToWorld[4 * r + 3] + indexToWorld[4 * r] * idx[0] +
-        indexToWorld[4 * r + 1] * idx[1] + indexToWorld[4 * r + 2] * idx[2];
-    }
-  }
-  P.positional = light && light->GetPositional();
-  if (!light)
-  {
-    P.travel = P.dopW;
-    return;
-  }
-  double pos[3], focal[3];
-  light->GetTransformedPosition(pos);
-  light->GetTransformedFocalPoint(focal);
-  P.point = glm::dvec3(pos[0], pos[1], pos[2]);
-  P.travel = glm::dvec3(focal[0], focal[1], focal[2]) - P.point;
-}
-
 /// Renders image rows in parallel; each thread keeps its scratch arrays.
 struct RowFunctor
 {
@@ -145,8 +58,8 @@ struct RowFunctor
 
 struct vtkSlitLightVolumeMapper::Internals
 {
-  Prepared source;    // the input, normalized
-  Prepared resliced;  // the input rotated into the camera's frame
+  slitlight::Prepared source;   // the input, normalized
+  slitlight::Prepared resliced; // the input rotated into the camera's frame
   std::array<double, 9> reslicedOrientation{};
   std::array<double, 16> reslicedSourceMatrix{};
   vtkMTimeType reslicedFrom = 0;
@@ -159,7 +72,6 @@ struct vtkSlitLightVolumeMapper::Internals
   std::vector<float> coarse;          // the computed pixels at an image sample distance > 1
   std::vector<float> depth;           // the depth buffer at the computed pixels
 
-  void Reslice(const slitlight::ImageFrame& frame, double spacing, int threads);
 };
 
 vtkSlitLightVolumeMapper::vtkSlitLightVolumeMapper()
@@ -196,7 +108,7 @@ void Normalize(vtkDataArray* scalars, int component, const double window[2], int
   const T* p = static_cast<const T*>(scalars->GetVoidPointer(0)) + component;
   const int stride = scalars->GetNumberOfComponents();
   out.resize(n);
-  ParallelFor(threads, 0, n, 65536, [&](vtkIdType b, vtkIdType e) {
+  slitlight::ParallelFor(threads, 0, n, 65536, [&](vtkIdType b, vtkIdType e) {
     slitlight::NormalizeDensity(p, n, stride, window[0], window[1], out.data(), b, e);
   });
 }
@@ -440,7 +352,7 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
   if (!cam->GetParallelProjection())
   {
     kernel.view = view;
-    SetUpPerspective(cam, static_cast<double>(cw) / ch, impl.source.indexToWorld,
+    slitlight::SetUpPerspective(cam, static_cast<double>(cw) / ch, impl.source.indexToWorld,
       impl.source.dims, light, kernel.view.persp);
     perspective = blend == slitlight::Blend::Composite;
     if (!perspective && !this->WarnedPerspective)
@@ -450,7 +362,7 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
       this->WarnedPerspective = true;
     }
   }
-  Prepared* volume = &impl.source;
+  slitlight::Prepared* volume = &impl.source;
   this->LastRenderWasDirect = perspective ||
     slitlight::PlaneView(frame, impl.source.indexToWorld, impl.source.dims, step, view);
   if (!this->LastRenderWasDirect)
@@ -463,7 +375,7 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
     if (impl.reslicedFrom != impl.source.builtFrom || orientation != impl.reslicedOrientation ||
       sourceMatrix != impl.reslicedSourceMatrix)
     {
-      impl.Reslice(frame, minSpacing, this->NumberOfThreads);
+      slitlight::Reslice(frame, minSpacing, this->NumberOfThreads, impl.source, impl.resliced);
       impl.reslicedOrientation = orientation;
       impl.reslicedSourceMatrix = sourceMatrix;
       impl.reslicedFrom = impl.source.builtFrom;
@@ -473,7 +385,7 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
   }
   if (shade && volume->gradient.empty())
   {
-    ComputeGradients(*volume, this->NumberOfThreads);
+    slitlight::ComputeGradients(*volume, this->NumberOfThreads);
   }
 
   slitlight::BuildTables(
@@ -541,7 +453,7 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
   {
     const int first = static_cast<int>(static_cast<long long>(ch) * c / chunks);
     const int last = static_cast<int>(static_cast<long long>(ch) * (c + 1) / chunks);
-    ParallelFor(this->NumberOfThreads, first, last, 1, rows);
+    slitlight::ParallelFor(this->NumberOfThreads, first, last, 1, rows);
     double progress = static_cast<double>(last) / ch;
     this->InvokeEvent(vtkCommand::ProgressEvent, &progress);
     this->LastRenderAborted = renWin && c + 1 < chunks && renWin->CheckAbortStatus();
@@ -564,80 +476,6 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
   timer->StopTimer();
   this->LastRenderTime = timer->GetElapsedTime();
   return this->Image;
-}
-
-void vtkSlitLightVolumeMapper::Internals::Reslice(
-  const slitlight::ImageFrame& frame, double spacing, int threads)
-{
-  Prepared& src = this->source;
-  Prepared& dst = this->resliced;
-  // The resliced grid: axes right, dop, up through the world origin, so that
-  // it depends on the orientation only (pans and zooms reuse it).
-  const glm::dvec3 axes[3] = { frame.right, frame.dop, frame.up };
-  double lo[3] = { VTK_DOUBLE_MAX, VTK_DOUBLE_MAX, VTK_DOUBLE_MAX };
-  double hi[3] = { -VTK_DOUBLE_MAX, -VTK_DOUBLE_MAX, -VTK_DOUBLE_MAX };
-  const double* m = src.indexToWorld;
-  for (int c = 0; c < 8; ++c)
-  {
-    const double idx[3] = { (c & 1) ? src.dims[0] - 1.0 : 0.0, (c & 2) ? src.dims[1] - 1.0 : 0.0,
-      (c & 4) ? src.dims[2] - 1.0 : 0.0 };
-    glm::dvec3 w(m[3], m[7], m[11]);
-    for (int r = 0; r < 3; ++r)
-    {
-      w[r] += m[4 * r] * idx[0] + m[4 * r + 1] * idx[1] + m[4 * r + 2] * idx[2];
-    }
-    for (int a = 0; a < 3; ++a)
-    {
-      lo[a] = std::min(lo[a], glm::dot(w, axes[a]));
-      hi[a] = std::max(hi[a], glm::dot(w, axes[a]));
-    }
-  }
-  vtkNew<vtkMatrix4x4> outToWorld;
-  for (int a = 0; a < 3; ++a)
-  {
-    lo[a] = std::floor(lo[a] / spacing) * spacing;
-    dst.dims[a] = static_cast<int>(std::ceil((hi[a] - lo[a]) / spacing - 1e-9)) + 1;
-  }
-  for (int r = 0; r < 3; ++r)
-  {
-    for (int a = 0; a < 3; ++a)
-    {
-      outToWorld->SetElement(r, a, axes[a][r] * spacing);
-    }
-    outToWorld->SetElement(r, 3, axes[0][r] * lo[0] + axes[1][r] * lo[1] + axes[2][r] * lo[2]);
-  }
-  std::copy(&outToWorld->Element[0][0], &outToWorld->Element[0][0] + 16, dst.indexToWorld);
-
-  // vtkImageReslice works in index space here: output index -> input index.
-  vtkNew<vtkMatrix4x4> worldToIn;
-  worldToIn->DeepCopy(src.indexToWorld);
-  worldToIn->Invert();
-  vtkNew<vtkMatrix4x4> axesMatrix;
-  vtkMatrix4x4::Multiply4x4(worldToIn, outToWorld, axesMatrix);
-  std::copy(&axesMatrix->Element[0][0], &axesMatrix->Element[0][0] + 16, dst.toSource);
-
-  vtkNew<vtkImageData> in;
-  in->SetDimensions(src.dims);
-  vtkNew<vtkFloatArray> d;
-  d->SetArray(src.density.data(), static_cast<vtkIdType>(src.density.size()), 1);
-  in->GetPointData()->SetScalars(d);
-  vtkNew<vtkImageReslice> reslice;
-  reslice->SetInputData(in);
-  reslice->SetResliceAxes(axesMatrix);
-  reslice->SetOutputSpacing(1.0, 1.0, 1.0);
-  reslice->SetOutputOrigin(0.0, 0.0, 0.0);
-  reslice->SetOutputExtent(0, dst.dims[0] - 1, 0, dst.dims[1] - 1, 0, dst.dims[2] - 1);
-  reslice->SetInterpolationModeToLinear();
-  reslice->SetBackgroundLevel(0.0);
-  if (threads > 0)
-  {
-    reslice->SetNumberOfThreads(threads);
-  }
-  reslice->Update();
-  vtkDataArray* out = reslice->GetOutput()->GetPointData()->GetScalars();
-  const float* op = static_cast<const float*>(out->GetVoidPointer(0));
-  dst.density.assign(op, op + out->GetNumberOfTuples());
-  dst.gradient.clear();
 }
 
 vtkDataArray* vtkSlitLightVolumeMapper::SelectScalars(vtkImageData* input,
