@@ -34,6 +34,7 @@ struct Volume
   const float* gradient = nullptr; // 3 per voxel, d(density)/d(index); null when unshaded
   int dims[3] = { 0, 0, 0 };
   Region region;                   // what cropping and clipping leave
+  bool nearest = false;            // nearest-neighbour instead of (tri)linear interpolation
 };
 
 /// Look-up tables over the normalized density (section 3.3: "the use of
@@ -167,6 +168,12 @@ struct Plane
     }
     x = std::min(std::max(x, 0.0), nx - 1.0);
     y = std::min(std::max(y, 0.0), ny - 1.0);
+    if (vol->nearest)
+    {
+      const size_t i = static_cast<size_t>(x + 0.5), j = static_cast<size_t>(y + 0.5);
+      const size_t k = static_cast<size_t>(f < 0.5f ? k0 : k1);
+      return vol->density[(k * ny + j) * nx + i];
+    }
     int i = std::min(static_cast<int>(x), std::max(nx - 2, 0));
     int j = std::min(static_cast<int>(y), std::max(ny - 2, 0));
     const float fx = static_cast<float>(x - i), fy = static_cast<float>(y - j);

@@ -397,6 +397,7 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
     return nullptr;
   }
   kv.density = volume->density.data();
+  kv.nearest = property->GetInterpolationType() == VTK_NEAREST_INTERPOLATION;
   kv.gradient = shade ? volume->gradient.data() : nullptr;
   std::copy(volume->dims, volume->dims + 3, kv.dims);
   kernel.vol = &kv;

@@ -298,3 +298,20 @@ def test_select_scalar_array_renders_the_named_array():
     ref = Scene(volume_from_array(a), prop, 32, 32)
     ref.mapper.SetDensityWindow(0.0, 1.0)
     np.testing.assert_array_equal(chosen, ref.render())
+
+
+def test_nearest_interpolation_shows_whole_voxels():
+    a = np.zeros((9, 9, 9), np.float32)
+    a[4, 4, 4] = 1.0
+    prop = step_property(threshold=0.1, opacity=1.0)
+    s = Scene(volume_from_array(a), prop, 36, 36, centre=(4.0, 4.0, 4.0))
+    s.cam.SetParallelScale(4.5)  # 4 pixels per voxel
+    linear = s.render()[..., 3] > 0.5
+    prop.SetInterpolationTypeToNearest()
+    nearest = s.render()[..., 3] > 0.5
+    # Nearest: the voxel's cell, x and z in [3.5, 4.5]: a 4 x 4 pixel square.
+    assert nearest.sum() == 16
+    rows, cols = np.nonzero(nearest)
+    assert rows.max() - rows.min() == 3 and cols.max() - cols.min() == 3
+    # Linear: where the tent exceeds 0.1 - a diamond-like blob, not that square.
+    assert linear.sum() != 16
