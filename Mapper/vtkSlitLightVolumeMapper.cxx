@@ -228,8 +228,10 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
   }
 
   // The camera. A perspective camera is rendered exactly (each row's rays
-  // fan out from the eye) where the light allows one front-to-back pass;
-  // otherwise as the parallel view of the same height at the focal point.
+  // fan out from the eye, SlitLightPerspective.h); `parallel` is the
+  // parallel view of the same height at the focal point, which decides the
+  // slice planes' orientation and stands in for perspective where that is
+  // not yet exact (projection blend modes).
   vtkCamera* cam = ren->GetActiveCamera();
   vtkNew<vtkCamera> parallel;
   parallel->DeepCopy(cam);
@@ -239,7 +241,6 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
     parallel->SetParallelScale(
       cam->GetDistance() * std::tan(vtkMath::RadiansFromDegrees(cam->GetViewAngle()) / 2.0));
   }
-  // (computed below, at the image sample distance)
 
   // Index -> world: the volume's matrix times the image's index -> physical.
   vtkNew<vtkMatrix4x4> indexToWorld;
