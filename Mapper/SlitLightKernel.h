@@ -545,7 +545,8 @@ private:
     bool aligned = false;
     if (opt.shadows)
     {
-      aligned = !light.positional && light.direction.x == 0.0;
+      // (to rounding: a headlight's projected direction may be a hair off)
+      aligned = !light.positional && std::abs(light.direction.x) <= 1e-9 * light.direction.y;
       if (aligned)
       {
         rays.Columns(iLo * view.du, iHi - iLo + 1, view.du);

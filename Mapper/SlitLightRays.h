@@ -64,11 +64,22 @@ struct RayBundle
 
   /// Parallel rays of slope db/da covering b in [bLo, bHi] on every line
   /// a in [aLo, aHi], spacing apart.
+  /// The rays are anchored so that one passes through b = bLo + m step on
+  /// the line a = aLo for every whole m: with slope 0 they run exactly down
+  /// the grid's columns, and a light a hair off that direction renders as
+  /// one along it.
   void Parallel(double s, double aLo, double aHi, double bLo, double bHi, double step)
   {
     diverging = false;
     slope = s;
-    this->Spread(bLo - std::max(s * aLo, s * aHi), bHi - std::min(s * aLo, s * aHi), step);
+    const double anchor = bLo - s * aLo; // ray 0's start, before shifting by whole steps
+    const double lo = bLo - std::max(s * aLo, s * aHi), hi = bHi - std::min(s * aLo, s * aHi);
+    const int mLo = static_cast<int>(std::floor((lo - anchor) / step + 1e-9)) - 1;
+    const int mHi = static_cast<int>(std::ceil((hi - anchor) / step - 1e-9)) + 1;
+    spacing = step;
+    first = anchor + mLo * step;
+    count = std::max(2, mHi - mLo + 1);
+    this->Reset();
   }
 
   /// Rays from the slit (a0, b0) with slopes in [sLo, sHi], spaced so that
@@ -102,6 +113,12 @@ private:
     spacing = step;
     first = 0.5 * (lo + hi) - half * step;
     count = 2 * half + 1;
+    this->Reset();
+  }
+
+  /// All rays at full strength, with their path lengths per step.
+  void Reset()
+  {
     T.assign(count, 1.0f);
     pathPerStep.resize(count);
     for (int r = 0; r < count; ++r)

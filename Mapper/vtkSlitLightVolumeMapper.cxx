@@ -373,8 +373,21 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
       frame.dop.x, frame.dop.y, frame.dop.z, frame.up.x, frame.up.y, frame.up.z };
     std::array<double, 16> sourceMatrix;
     std::copy(impl.source.indexToWorld, impl.source.indexToWorld + 16, sourceMatrix.begin());
-    if (impl.reslicedFrom != impl.source.builtFrom || orientation != impl.reslicedOrientation ||
-      sourceMatrix != impl.reslicedSourceMatrix)
+    // The frame is recomputed from the camera every frame: pans and zooms
+    // move its axes by rounding only (about 1e-14), which must not reslice.
+    auto same = [](const double* a, const double* b, int n) {
+      for (int i = 0; i < n; ++i)
+      {
+        if (!(std::abs(a[i] - b[i]) <= 1e-9 * (1.0 + std::abs(b[i]))))
+        {
+          return false;
+        }
+      }
+      return true;
+    };
+    if (impl.reslicedFrom != impl.source.builtFrom ||
+      !same(orientation.data(), impl.reslicedOrientation.data(), 9) ||
+      !same(sourceMatrix.data(), impl.reslicedSourceMatrix.data(), 16))
     {
       slitlight::Reslice(frame, minSpacing, this->NumberOfThreads, impl.source, impl.resliced);
       impl.reslicedOrientation = orientation;
