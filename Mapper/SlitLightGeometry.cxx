@@ -172,6 +172,7 @@ void SetUpPerspective(vtkCamera* cam, double aspect, const double indexToWorld[1
   const double half = std::tan(vtkMath::RadiansFromDegrees(cam->GetViewAngle()) / 2.0);
   P.tanH = cam->GetUseHorizontalViewAngle() ? half / aspect : half;
   P.tanW = P.tanH * aspect;
+  cam->GetWindowCenter(P.centre);
   vtkNew<vtkMatrix4x4> w2i;
   w2i->DeepCopy(indexToWorld);
   w2i->Invert();

@@ -95,6 +95,7 @@ struct View
     glm::dvec3 worldToIndexOffset{ 0.0 };
     glm::dmat3 gradientToWorld{ 1.0 }; // index gradient -> world gradient
     double tanH = 0.0, tanW = 0.0;     // tangents of half the view angle (vertical, horizontal)
+    double centre[2] = { 0.0, 0.0 };   // the camera's window centre (NDC shift)
     glm::dvec3 corners[8];             // the volume's corners, world
     // The slit light, world: through `point` along the view-up, or travelling along `travel`.
     bool positional = false;

@@ -17,12 +17,13 @@ inline Renderer::FanPlane Renderer::FanPlaneOf(int j) const
 {
   const View::Perspective& P = view.persp;
   FanPlane f;
-  const double y = (2.0 * j + 1.0) / view.height - 1.0;
+  // The camera's window centre shifts the frustum (VTK's off-axis projection).
+  const double y = (2.0 * j + 1.0) / view.height - 1.0 + P.centre[1];
   const glm::dvec3 d = P.dopW + y * P.tanH * P.upW;
   const double len = glm::length(d);
   f.T = d / len;
   f.N = glm::normalize(glm::cross(P.rightW, f.T));
-  f.slope0 = (1.0 / view.width - 1.0) * P.tanW / len;
+  f.slope0 = (1.0 / view.width - 1.0 + P.centre[0]) * P.tanW / len;
   f.slopeStep = 2.0 / view.width * P.tanW / len;
   f.tMin = VTK_SLIT_INF;
   f.tMax = -VTK_SLIT_INF;
