@@ -93,3 +93,22 @@ def ramp(n):
     f.AddPoint(0.0, 0.0)
     f.AddPoint(1.0, 1.0)
     return f
+
+
+def flat_plate(ren, origin, point1, point2, colour=(0.2, 0.8, 0.3)):
+    """An opaque, unlit polygon (a vtkPlaneSource) added to the renderer; returns its actor."""
+    from vtkmodules.vtkFiltersSources import vtkPlaneSource
+    from vtkmodules.vtkRenderingCore import vtkActor, vtkPolyDataMapper
+
+    plate = vtkPlaneSource()
+    plate.SetOrigin(*origin)
+    plate.SetPoint1(*point1)
+    plate.SetPoint2(*point2)
+    pm = vtkPolyDataMapper()
+    pm.SetInputConnection(plate.GetOutputPort())
+    actor = vtkActor()
+    actor.SetMapper(pm)
+    actor.GetProperty().SetColor(*colour)
+    actor.GetProperty().LightingOff()
+    ren.AddActor(actor)
+    return actor

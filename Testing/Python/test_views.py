@@ -13,7 +13,7 @@ from vtkmodules.vtkCommonMath import vtkMatrix3x3, vtkMatrix4x4
 from vtkmodules.vtkCommonTransforms import vtkTransform
 from vtkmodules.vtkRenderingCore import vtkLight, vtkRenderer
 
-from slhelpers import step_property, volume_from_array
+from slhelpers import flat_plate, step_property, volume_from_array
 from test_dropin import linear_property  # opacity and colour linear in the density: a voxel is a smooth blob
 from test_window import window_pixels
 
@@ -240,26 +240,14 @@ def test_opaque_plate_in_front_hides_the_volume_in_a_viewport(width, height, vie
     # Intermixing reads the viewport's depth buffer: an opaque plate in front
     # of the left part of a cube shows as the plate alone; elsewhere the
     # window shows the headless image.
-    from vtkmodules.vtkFiltersSources import vtkPlaneSource
-    from vtkmodules.vtkRenderingCore import vtkActor, vtkPolyDataMapper
-
     image = volume_from_array(np.ones((24, 24, 24), np.float32))
     ren, win, vol, m, cam = make_scene(image, step_property(threshold=0.5, opacity=0.3), width, height, scale=14.0)
     m.SetDensityWindow(0.0, 1.0)
     ren.SetViewport(*viewport)
     win.SetMultiSamples(0)
-    plate = vtkPlaneSource()  # at y = -3, in front of the cube (y from 0 to 23), x < 8.3
-    plate.SetOrigin(-20.0, -3.0, -20.0)
-    plate.SetPoint1(8.3, -3.0, -20.0)
-    plate.SetPoint2(-20.0, -3.0, 40.0)
-    pm = vtkPolyDataMapper()
-    pm.SetInputConnection(plate.GetOutputPort())
-    actor = vtkActor()
-    actor.SetMapper(pm)
-    actor.GetProperty().SetColor(0.2, 0.8, 0.3)
-    actor.GetProperty().LightingOff()
-    ren.AddActor(actor)
-    _keep.append((plate, pm, actor))
+    # A plate at y = -3, in front of the cube (y from 0 to 23), x < 8.3.
+    actor = flat_plate(ren, (-20.0, -3.0, -20.0), (8.3, -3.0, -20.0), (-20.0, -3.0, 40.0))
+    _keep.append(actor)
     (x0, y0), (w, h) = ren.GetOrigin(), ren.GetSize()
     vol.VisibilityOff()
     win.Render()

@@ -120,10 +120,7 @@ def test_opaque_plane_through_the_volume_is_intermixed(azimuth, parallel):
     # the front and from the back. Where the polygon is, the window must show
     # the near half of the volume composited over the polygon; elsewhere the
     # whole volume.
-    from vtkmodules.vtkFiltersSources import vtkPlaneSource
-    from vtkmodules.vtkRenderingCore import vtkActor, vtkPolyDataMapper
-
-    from slhelpers import Scene, step_property, volume_from_array
+    from slhelpers import Scene, flat_plate, step_property, volume_from_array
 
     s = Scene(volume_from_array(np.ones((24, 24, 24), np.float32)), step_property(threshold=0.5, opacity=0.05), 64, 64)
     s.mapper.SetDensityWindow(0.0, 1.0)
@@ -133,19 +130,9 @@ def test_opaque_plane_through_the_volume_is_intermixed(azimuth, parallel):
         s.cam.SetPosition(s.centre[0], s.centre[1] - 50.0, s.centre[2])
     s.cam.Azimuth(azimuth)
     s.win.SetMultiSamples(0)  # polygon edges cover whole pixels or none
-    plate = vtkPlaneSource()
     # x from -4 to 12, z from 4 to 20 (edges off the pixel centres, which
     # lie on whole numbers): covers part of the cube.
-    plate.SetOrigin(-4.25, 11.5, 4.25)
-    plate.SetPoint1(12.25, 11.5, 4.25)
-    plate.SetPoint2(-4.25, 11.5, 20.25)
-    pm = vtkPolyDataMapper()
-    pm.SetInputConnection(plate.GetOutputPort())
-    actor = vtkActor()
-    actor.SetMapper(pm)
-    actor.GetProperty().SetColor(0.2, 0.8, 0.3)
-    actor.GetProperty().LightingOff()
-    s.ren.AddActor(actor)
+    flat_plate(s.ren, (-4.25, 11.5, 4.25), (12.25, 11.5, 4.25), (-4.25, 11.5, 20.25))
     _keep.append(s)
     # The polygon alone, then with the volume.
     s.vol.VisibilityOff()
