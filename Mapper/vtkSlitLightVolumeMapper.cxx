@@ -313,15 +313,28 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
   slitlight::Renderer kernel;
   ren->UpdateLightsGeometryToFollowCamera();
   vtkLight* light = nullptr;
+  int switchedOn = 0;
   vtkLightCollection* lights = ren->GetLights();
   lights->InitTraversal();
   for (vtkLight* l = lights->GetNextItem(); l; l = lights->GetNextItem())
   {
     if (l->GetSwitch())
     {
-      light = l;
-      break;
+      light = light ? light : l;
+      ++switchedOn;
     }
+  }
+  if (switchedOn > 1 && !this->WarnedLights)
+  {
+    vtkWarningMacro("The slit light is the renderer's first switched-on light; the other "
+      << switchedOn - 1 << " are not used.");
+    this->WarnedLights = true;
+  }
+  if (property->HasGradientOpacity(0) && !property->GetDisableGradientOpacity(0) &&
+    !this->WarnedGradientOpacity)
+  {
+    vtkWarningMacro("Gradient opacity is not supported yet: it is ignored.");
+    this->WarnedGradientOpacity = true;
   }
   if (light)
   {

@@ -238,6 +238,8 @@ protected:
   bool LastRenderAborted = false;
   bool WarnedPerspective = false;
   bool WarnedDirectionalOffPlane = false;
+  bool WarnedLights = false;
+  bool WarnedGradientOpacity = false;
 
   /// The image, with view rays stopped at depth (a depth buffer of the
   /// renderer's size, or nullptr).

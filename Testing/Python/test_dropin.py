@@ -315,3 +315,24 @@ def test_nearest_interpolation_shows_whole_voxels():
     assert rows.max() - rows.min() == 3 and cols.max() - cols.min() == 3
     # Linear: where the tent exceeds 0.1 - a diamond-like blob, not that square.
     assert linear.sum() != 16
+
+
+def test_settings_not_used_yet_are_named_once():
+    from vtkmodules.vtkCommonDataModel import vtkPiecewiseFunction
+
+    from test_physics import directional
+
+    s = Scene(volume_from_array(ball_image()), step_property(threshold=0.3, opacity=0.3), 32, 32)
+    warnings = []
+    s.mapper.AddObserver(vtkCommand.WarningEvent, lambda o, e: warnings.append(e))
+    s.render()
+    assert not warnings
+    directional(s.ren, (0.0, 1.0, 0.0))
+    directional(s.ren, (1.0, 0.0, 0.0))
+    g = vtkPiecewiseFunction()
+    g.AddPoint(0.0, 0.0)
+    g.AddPoint(1.0, 1.0)
+    s.vol.GetProperty().SetGradientOpacity(g)
+    s.render()
+    s.render()
+    assert len(warnings) == 2  # the second light, the gradient opacity: once each
