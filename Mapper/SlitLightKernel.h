@@ -447,6 +447,12 @@ private:
       single ? this->FrontToBack<false>(plane, base, nT, iLo, iHi, s)
              : this->General<false>(plane, base, nT, iLo, iHi, s);
     }
+    this->WriteColumns(out, iLo, iHi, s);
+  }
+
+  /// ABSORP_PATH2's result for columns [iLo, iHi]: the colour and 1 - transmittance.
+  void WriteColumns(float* out, int iLo, int iHi, const Scratch& s) const
+  {
     for (int i = iLo; i <= iHi; ++i)
     {
       float* px = out + 4 * static_cast<size_t>(i);

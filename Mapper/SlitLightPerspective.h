@@ -324,14 +324,7 @@ void Renderer::FanRow(int j, float* out, Scratch& s) const
       }
     }
   }
-  for (int i = iLo; i <= iHi; ++i)
-  {
-    float* px = out + 4 * static_cast<size_t>(i);
-    px[0] = s.color[3 * i];
-    px[1] = s.color[3 * i + 1];
-    px[2] = s.color[3 * i + 2];
-    px[3] = 1.0f - s.viewT[i];
-  }
+  this->WriteColumns(out, iLo, iHi, s);
 }
 
 } // namespace slitlight

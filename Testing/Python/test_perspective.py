@@ -29,6 +29,17 @@ def voxel_scene(width=96, height=80):
     return ren, vol, m
 
 
+def perspective_camera(ren, focal, position, angle):
+    """A perspective camera at `position` looking at `focal`, view-up +z."""
+    cam = ren.GetActiveCamera()
+    cam.SetFocalPoint(*focal)
+    cam.SetPosition(*position)
+    cam.SetViewUp(0.0, 0.0, 1.0)
+    cam.ParallelProjectionOff()
+    cam.SetViewAngle(angle)
+    return cam
+
+
 def projected(ren, point, width, height):
     mat = ren.GetActiveCamera().GetCompositeProjectionTransformMatrix(width / height, -1.0, 1.0)
     p = mat.MultiplyPoint(tuple(point) + (1.0,))
@@ -40,12 +51,7 @@ def projected(ren, point, width, height):
 )
 def test_a_voxel_appears_where_the_perspective_camera_projects_it(azimuth, elevation, roll, angle):
     ren, vol, m = voxel_scene()
-    cam = ren.GetActiveCamera()
-    cam.SetFocalPoint(10.0, 10.0, 10.0)
-    cam.SetPosition(10.0, -30.0, 10.0)
-    cam.SetViewUp(0.0, 0.0, 1.0)
-    cam.ParallelProjectionOff()
-    cam.SetViewAngle(angle)
+    cam = perspective_camera(ren, (10.0, 10.0, 10.0), (10.0, -30.0, 10.0), angle)
     cam.Azimuth(azimuth)
     cam.Elevation(elevation)
     cam.OrthogonalizeViewUp()
@@ -70,12 +76,7 @@ def test_perspective_differs_from_parallel_as_the_camera_predicts():
     m.SetSampleDistance(0.05)  # fine enough to catch rays that only graze an edge
     ren.AddVolume(vol)
     _keep.append((ren, win, vol, m))
-    cam = ren.GetActiveCamera()
-    cam.SetFocalPoint(10.0, 10.0, 10.0)
-    cam.SetPosition(10.0, -30.0, 10.0)
-    cam.SetViewUp(0.0, 0.0, 1.0)
-    cam.ParallelProjectionOff()
-    cam.SetViewAngle(45.0)
+    perspective_camera(ren, (10.0, 10.0, 10.0), (10.0, -30.0, 10.0), 45.0)
     w = scenes.image_to_numpy(m.RenderToImage(ren, vol))[..., 3]
     cols = np.nonzero(w[40] > 1e-4)[0]
     x0, _ = projected(ren, (0.0, 0.0, 10.0), 80, 80)  # the near face's left edge
@@ -104,12 +105,7 @@ def test_a_side_light_casts_its_shadow_where_the_geometry_puts_it_in_perspective
     m.SetSampleDistance(0.5)
     ren.AddVolume(vol)
     _keep.append((ren, win, vol, m))
-    cam = ren.GetActiveCamera()
-    cam.SetFocalPoint(36.0, 24.0, 5.5)
-    cam.SetPosition(36.0, -40.0, 5.5)
-    cam.SetViewUp(0.0, 0.0, 1.0)
-    cam.ParallelProjectionOff()
-    cam.SetViewAngle(16.0)
+    perspective_camera(ren, (36.0, 24.0, 5.5), (36.0, -40.0, 5.5), 16.0)
     th = math.radians(degrees)
     directional(ren, (math.sin(th), math.cos(th), 0.0))
     warnings = []
@@ -138,9 +134,10 @@ def test_a_side_light_casts_its_shadow_where_the_geometry_puts_it_in_perspective
     [(True, 0, 0, 0), (True, 35, 25, 15), (False, 0, 0, 0), (False, 40, 0, 0), (False, 25, 30, 20)],
 )
 def test_volume_ball_and_sphere_actor_silhouettes_agree_within_a_pixel(parallel, azimuth, elevation, roll):
-    from vtkmodules.util.numpy_support import vtk_to_numpy
     from vtkmodules.vtkFiltersSources import vtkSphereSource
-    from vtkmodules.vtkRenderingCore import vtkActor, vtkPolyDataMapper, vtkWindowToImageFilter
+    from vtkmodules.vtkRenderingCore import vtkActor, vtkPolyDataMapper
+
+    from test_window import window_pixels
 
     centre, radius = (20.0, 20.0, 20.0), 12.0
     vol_img = volume_from_array(ball((41, 41, 41), (1, 1, 1), centre, radius, edge=2.0))
@@ -178,13 +175,7 @@ def test_volume_ball_and_sphere_actor_silhouettes_agree_within_a_pixel(parallel,
     ren.ResetCameraClippingRange()
     vol.VisibilityOff()
     win.Render()
-    grab = vtkWindowToImageFilter()
-    grab.SetInput(win)
-    grab.ReadFrontBufferOff()
-    grab.Update()
-    out = grab.GetOutput()
-    w, h, _ = out.GetDimensions()
-    actor_mask = vtk_to_numpy(out.GetPointData().GetScalars()).reshape(h, w, -1)[..., :3].sum(-1) > 0
+    actor_mask = window_pixels(win).sum(-1) > 0
     vol_mask = scenes.image_to_numpy(m.RenderToImage(ren, vol))[..., 3] > 0.5
 
     def dilate(mask):
