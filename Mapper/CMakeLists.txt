@@ -3,6 +3,7 @@ set(classes
   vtkSlitLightHeadPhantom)
 set(private_headers
   SlitLightKernel.h
+  SlitLightComposite.h
   SlitLightPerspective.h
   SlitLightProjection.h
   SlitLightRays.h

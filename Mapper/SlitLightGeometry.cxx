@@ -60,6 +60,75 @@ ImageFrame CameraFrame(vtkCamera* cam, int width, int height)
   return f;
 }
 
+ImageFrame GridFrame(const ImageFrame& pixels, const ImageGrid& g)
+{
+  ImageFrame f = pixels;
+  f.width = g.width;
+  f.height = g.height;
+  f.corner = pixels.corner + g.x0 * pixels.du * pixels.right + g.y0 * pixels.dv * pixels.up;
+  f.du = g.sx * pixels.du;
+  f.dv = g.sy * pixels.dv;
+  return f;
+}
+
+ImageGrid UniformGrid(int width, int height, double imageStep)
+{
+  ImageGrid g;
+  g.width = std::max(1, static_cast<int>(std::ceil(width / imageStep - 1e-9)));
+  g.height = std::max(1, static_cast<int>(std::ceil(height / imageStep - 1e-9)));
+  g.sx = static_cast<double>(width) / g.width;
+  g.sy = static_cast<double>(height) / g.height;
+  g.x0 = 0.5 * g.sx - 0.5;
+  g.y0 = 0.5 * g.sy - 0.5;
+  if (g.width == width && g.height == height)
+  {
+    g.sx = g.sy = 1.0;
+    g.x0 = g.y0 = 0.0;
+  }
+  return g;
+}
+
+ImageGrid SliceGrid(const View& pv, int slices, double columnPixels, double imageStep)
+{
+  const int w = pv.width, h = pv.height;
+  ImageGrid g;
+  // Columns: symmetric about the centre, one beyond the image on each side.
+  g.sx = std::max(columnPixels, imageStep);
+  g.width = static_cast<int>(std::ceil((w + 1) / g.sx)) + 1;
+  g.x0 = 0.5 * (w - 1) - 0.5 * (g.width - 1) * g.sx;
+  // Rows: pixel row j lies at slice height z = oz + j rz.
+  const double oz = pv.origin.z, rz = pv.rowStep.z;
+  const double perSlice = rz != 0.0 ? 1.0 / std::abs(rz) : 0.0; // pixels between slices
+  if (!(perSlice > 0.0) || !std::isfinite(perSlice) || slices < 1)
+  {
+    return UniformGrid(w, h, imageStep);
+  }
+  const int m = std::max(1, static_cast<int>(std::ceil(imageStep / perSlice - 1e-9)));
+  g.sy = m * perSlice;
+  // The slices k = 0, m, 2m, ... whose rows lie within a grid row of the image.
+  double yLo = VTK_DOUBLE_MAX, yHi = -VTK_DOUBLE_MAX;
+  int count = 0;
+  for (int k = 0; k < slices; k += m)
+  {
+    const double y = (k - oz) / rz;
+    if (y >= -0.5 - g.sy && y <= h - 0.5 + g.sy)
+    {
+      yLo = std::min(yLo, y);
+      yHi = std::max(yHi, y);
+      ++count;
+    }
+  }
+  if (count == 0)
+  {
+    return UniformGrid(w, h, imageStep);
+  }
+  g.height = count;
+  g.y0 = yLo;
+  g.boundedRows = true;
+  (void)yHi;
+  return g;
+}
+
 bool PlaneView(const ImageFrame& f, const double indexToWorld[16], const int dims[3],
   double sampleDistance, View& view)
 {

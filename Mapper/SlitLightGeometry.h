@@ -5,6 +5,7 @@
 #ifndef SlitLightGeometry_h
 #define SlitLightGeometry_h
 
+#include "SlitLightImage.h"
 #include "SlitLightKernel.h"
 
 class vtkCamera;
@@ -24,6 +25,23 @@ struct ImageFrame
 
 /// The frame of a parallel-projection camera for an image of width x height.
 ImageFrame CameraFrame(vtkCamera* parallelCamera, int width, int height);
+
+/// The frame of the computed image: grid pixel (i, j) lies at pixel
+/// (x0 + i sx, y0 + j sy) of the full-size frame `pixels`.
+ImageFrame GridFrame(const ImageFrame& pixels, const ImageGrid& grid);
+
+/// A grid of one computed pixel per `imageStep` pixels, covering the same
+/// viewport (VTK's ImageSampleDistance).
+ImageGrid UniformGrid(int width, int height, double imageStep);
+
+/**
+ * The paper's one plane per slice: grid rows on the slices z = k of a
+ * planar view (`pixelView`, the view of the full-size frame), every m-th
+ * slice where slices are closer than `imageStep` pixels; grid columns
+ * `columnPixels` apart (at least imageStep), symmetric about the image's
+ * centre. Pixel rows beyond the first and last slice are outside the volume.
+ */
+ImageGrid SliceGrid(const View& pixelView, int slices, double columnPixels, double imageStep);
 
 /**
  * Kernel view for a volume whose index -> world map is indexToWorld

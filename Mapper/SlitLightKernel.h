@@ -22,6 +22,16 @@
 #include <limits>
 #include <vector>
 
+// The per-sample helpers must be inlined into the specialised loops (GCC
+// otherwise called some through the PLT of the shared library).
+#if defined(__GNUC__) || defined(__clang__)
+#define SLITLIGHT_INLINE inline __attribute__((always_inline))
+#elif defined(_MSC_VER)
+#define SLITLIGHT_INLINE __forceinline
+#else
+#define SLITLIGHT_INLINE inline
+#endif
+
 namespace slitlight
 {
 
@@ -50,6 +60,9 @@ struct Tables
   std::vector<float> opacity;     // f_a per ScalarOpacityUnitDistance (uncorrected)
   std::vector<float> color;       // rgb: c
   std::vector<float> scatteringPerUnit; // explicit f_s per ScalarOpacityUnitDistance
+  // With shadows, the share of a step's lit emission that the step's own
+  // absorption leaves (detail::SelfShadowing); 1 without shadows.
+  std::vector<float> litWeight;
   bool explicitScattering = false;
   double unitDistance = 1.0;      // ScalarOpacityUnitDistance
 
@@ -125,7 +138,63 @@ struct Options
   bool shadows = true;        // absorption of the incident light (ABSORP_PATH1)
   bool shade = false;         // Phong reflection
   float termination = 0.0f;   // a column stops when its transmittance falls below this
+  bool doubleAccumulation = false; // ABSORP_PATH2 in double (the reference), else float
+  bool exactPow = false;      // specular power by std::pow, not a table
+  double lightRaySpacing = 1.0; // light rays this many columns apart on the farthest line
 };
+
+/// How a plane is sampled: on one slice (bilinear), between two (trilinear),
+/// or at the nearest voxel.
+enum class Sampling
+{
+  OnSlice,
+  Between,
+  Nearest
+};
+
+/// Where the incident light comes from: no shadows (the slit's full
+/// intensity everywhere), a light along the view (each column's light ray
+/// is its view ray), or a bundle of light rays crossing the plane.
+enum class Incident
+{
+  Unshadowed,
+  AlongView,
+  Rays
+};
+
+/// Reflection terms: none, diffuse only, diffuse and specular.
+enum class Shading
+{
+  Off,
+  Diffuse,
+  Phong
+};
+
+/// Everything the specialised pass needs about one plane.
+struct CompositePlane
+{
+  glm::dvec3 base{ 0.0 }; // index point of column 0 at t = 0
+  int nT = 0, iLo = 0, iHi = -1;
+};
+
+/// Tables that depend on the frame's step and reflection, built once per
+/// frame by Renderer::PrepareFrame.
+struct FrameTables
+{
+  std::vector<float> stepTransmittance; // light transmittance over one view step, per density
+  std::vector<float> pow;               // x^SpecularPower on [0, 1] (empty: exact pow)
+  float powOf = 0.0f;                   // the power it was built for
+};
+
+namespace detail
+{
+/// A view ray's colour and transmittance (ABSORP_PATH2), in Acc precision.
+template <typename Acc>
+struct ViewRay
+{
+  Acc T = 1, r = 0, g = 0, b = 0;
+};
+}
 
 /// Scratch memory of one thread, reused from row to row.
 struct Scratch
@@ -136,11 +205,26 @@ struct Scratch
   std::vector<float> density;             // general case: the plane's samples (-1: outside)
   std::vector<float> field;               // general case: light reaching each sample
   std::vector<int> colFirst, colLast;     // depth samples inside the volume, per column
+  std::vector<detail::ViewRay<float>> viewRaysFloat;
+  std::vector<detail::ViewRay<double>> viewRaysDouble;
 };
+
+template <typename Acc>
+std::vector<detail::ViewRay<Acc>>& ViewRays(Scratch& s);
+template <>
+inline std::vector<detail::ViewRay<float>>& ViewRays<float>(Scratch& s)
+{
+  return s.viewRaysFloat;
+}
+template <>
+inline std::vector<detail::ViewRay<double>>& ViewRays<double>(Scratch& s)
+{
+  return s.viewRaysDouble;
+}
 
 namespace detail
 {
-inline float Lerp(float a, float b, float f)
+SLITLIGHT_INLINE float Lerp(float a, float b, float f)
 {
   return a + (b - a) * f;
 }
@@ -204,19 +288,44 @@ struct Plane
   }
 };
 
+/// A step of opacity alpha absorbs part of the incident light before it
+/// scatters or reflects it. For light along the view the light at depth s
+/// into the step has fallen by e^(-sigma s), as the view ray has, so the
+/// step returns int_0^h sigma e^(-2 sigma s) ds = alpha (1 - alpha / 2)
+/// rather than alpha: the emission of a lit step is weighted by 1 - alpha / 2.
+/// (Exact along the view; for light rays within 45 degrees of it, whose
+/// path through the step is up to sqrt(2) longer, it is the same to first
+/// order.) Without it an opaque step returns its full colour whatever the
+/// step, and the image never converges as the step is refined.
+inline double SelfShadowing(double alpha)
+{
+  return 1.0 - 0.5 * alpha;
+}
+
+/// An explicit f_s (per ScalarOpacityUnitDistance `unit`) over a step ds
+/// through extinction sigma (per world unit), seen through the step's own
+/// absorption: f_s / unit * (1 - e^(-sigma ds)) / sigma.
+inline double ExplicitScattering(double fs, double sigma, double ds, double unit)
+{
+  const double x = sigma * ds;
+  return fs / unit * (x > 1e-8 ? -std::expm1(-x) / sigma : ds);
+}
+
 /// What one sample holds for the light: its opacity for the view step, the
 /// light it scatters (f_s) and the weight of its Phong terms (f_a x colour).
 struct Sample
 {
   float alpha;
   glm::vec3 scattering, reflectance;
+  float lit = 1.0f; // Tables::litWeight
 };
 
 inline Sample FromTables(const Tables& tab, int idx)
 {
   const float* s = &tab.scattering[3 * idx];
   const float* r = &tab.reflectance[3 * idx];
-  return { tab.viewAlpha[idx], glm::vec3(s[0], s[1], s[2]), glm::vec3(r[0], r[1], r[2]) };
+  return { tab.viewAlpha[idx], glm::vec3(s[0], s[1], s[2]), glm::vec3(r[0], r[1], r[2]),
+    tab.litWeight[idx] };
 }
 
 /// Light returned towards the viewer by one sample: isotropic scattering
@@ -227,7 +336,8 @@ template <bool Shade, typename GradientFn>
 inline glm::vec3 Emission(const Sample& smp, float incident, const Light& light,
   const Reflection& refl, GradientFn gradient, const glm::vec3& V, double u, double t)
 {
-  glm::vec3 e = incident * light.color * smp.scattering + light.ambient * smp.reflectance;
+  const float lit = incident * smp.lit;
+  glm::vec3 e = lit * light.color * smp.scattering + light.ambient * smp.reflectance;
   if (Shade)
   {
     glm::vec3 n = gradient();
@@ -261,7 +371,7 @@ inline glm::vec3 Emission(const Sample& smp, float incident, const Light& light,
       const float rdotv = std::max(glm::dot(reflected, V), 0.0f);
       phong += refl.specular * smp.alpha * std::pow(rdotv, refl.power) * glm::vec3(1.0f);
     }
-    e += incident * light.color * phong;
+    e += lit * light.color * phong;
   }
   return e;
 }
@@ -312,6 +422,38 @@ public:
   Reflection refl;
   View view;
   Options opt;
+  const FrameTables* lookup = nullptr;
+
+  /// Builds (or keeps, where unchanged) the per-frame tables in `ft` once
+  /// the tables, the view step and the reflection are set, and uses them.
+  void PrepareFrame(FrameTables& ft)
+  {
+    FrameTables& lookup = ft;
+    this->lookup = &ft;
+    lookup.stepTransmittance.resize(tab->size);
+    for (int i = 0; i < tab->size; ++i)
+    {
+      lookup.stepTransmittance[i] =
+        detail::LightTransmittance(*tab, i, static_cast<float>(view.dt));
+    }
+    // A table of x^p is accurate to about p^2 / (8 n^2) (n entries): kept
+    // below 1e-5 for p <= 128; beyond that, or with exact lighting, pow.
+    const bool table = refl.specular > 0.0f && refl.power <= 128.0f && !opt.exactPow;
+    if (!table)
+    {
+      lookup.pow.clear();
+    }
+    else if (lookup.pow.empty() || lookup.powOf != refl.power)
+    {
+      const int n = 16384;
+      lookup.powOf = refl.power;
+      lookup.pow.resize(n);
+      for (int i = 0; i < n; ++i)
+      {
+        lookup.pow[i] = std::pow(static_cast<float>(i) / (n - 1), refl.power);
+      }
+    }
+  }
 
   void RenderRows(int rowBegin, int rowEnd, float* rgba, Scratch& s) const
   {
@@ -437,15 +579,19 @@ private:
       return;
     }
     const bool single = this->SinglePass(iLo, iHi);
-    if (opt.shade)
+    if (single)
     {
-      single ? this->FrontToBack<true>(plane, base, nT, iLo, iHi, s)
-             : this->General<true>(plane, base, nT, iLo, iHi, s);
+      CompositePlane cp;
+      cp.base = base;
+      cp.nT = nT;
+      cp.iLo = iLo;
+      cp.iHi = iHi;
+      this->FrontToBack(plane, cp, s);
     }
     else
     {
-      single ? this->FrontToBack<false>(plane, base, nT, iLo, iHi, s)
-             : this->General<false>(plane, base, nT, iLo, iHi, s);
+      opt.shade ? this->General<true>(plane, base, nT, iLo, iHi, s)
+                : this->General<false>(plane, base, nT, iLo, iHi, s);
     }
     this->WriteColumns(out, iLo, iHi, s);
   }
@@ -506,7 +652,7 @@ private:
     if (!light.positional)
     {
       const double s = light.direction.x / light.direction.y;
-      rays.Parallel(s, view.tMin, view.tMax, uLo, uHi, view.du);
+      rays.Parallel(s, view.tMin, view.tMax, uLo, uHi, view.du * opt.lightRaySpacing);
       return;
     }
     const double uL = light.position.x, tL = light.position.y;
@@ -530,7 +676,7 @@ private:
     }
     sLo = std::max(sLo, -maxSlope);
     sHi = std::min(sHi, maxSlope);
-    rays.Diverging(tL, uL, sLo, std::max(sHi, sLo), aFar, view.du);
+    rays.Diverging(tL, uL, sLo, std::max(sHi, sLo), aFar, view.du * opt.lightRaySpacing);
   }
 
   /// Maximum, minimum or average density along each view ray, mapped
@@ -539,77 +685,22 @@ private:
   void Project(const detail::Plane& plane, const glm::dvec3& base, int iLo, int iHi, float* out,
     Scratch& s) const;
 
-  /// Section 3.3: one front-to-back pass over the plane, line of voxels by
-  /// line of voxels, with ABSORP_PATH1 (the light rays) and ABSORP_PATH2
-  /// (s.viewT and s.color, per image column).
-  template <bool Shade>
-  void FrontToBack(const detail::Plane& plane, const glm::dvec3& base, int nT, int iLo, int iHi,
-    Scratch& s) const
+  /// Section 3.3: one front-to-back pass over the plane with the paper's
+  /// two arrays, specialised for the scene's terms (SlitLightComposite.h).
+  void FrontToBack(const detail::Plane& plane, const CompositePlane& cp, Scratch& s) const;
+  template <Sampling S>
+  void CompositeLit(const detail::Plane& plane, const CompositePlane& cp, Scratch& s) const;
+  template <Sampling S, Incident I>
+  void CompositeShaded(const detail::Plane& plane, const CompositePlane& cp, Scratch& s) const;
+  template <Sampling S, Incident I, Shading H, bool Positional, typename Acc>
+  void Composite(const detail::Plane& plane, const CompositePlane& cp, Scratch& s) const;
+
+  /// A directional light travelling along the view (a headlight): each
+  /// column's light ray is its view ray (to rounding: a headlight's
+  /// projected direction may be a hair off).
+  bool LightAlongView() const
   {
-    RayBundle& rays = s.rays;
-    // Light travelling along the view (a headlight): ray iLo + r runs down
-    // column r, and absorbs at the column's own sample.
-    bool aligned = false;
-    if (opt.shadows)
-    {
-      // (to rounding: a headlight's projected direction may be a hair off)
-      aligned = !light.positional && std::abs(light.direction.x) <= 1e-9 * light.direction.y;
-      if (aligned)
-      {
-        rays.Columns(iLo * view.du, iHi - iLo + 1, view.du);
-      }
-      else
-      {
-        this->DepthRays(rays, +1, iLo, iHi, VTK_SLIT_INF);
-      }
-    }
-    const float term = opt.termination;
-    for (int k = 0; k < nT; ++k)
-    {
-      const double t = view.tMin + k * view.dt;
-      bool anyOpen = false;
-      for (int i = iLo; i <= iHi; ++i)
-      {
-        const bool open = detail::Open(s.viewT[i], term);
-        anyOpen = anyOpen || (open && k <= s.colLast[i]); // a column past the volume is done
-        // (An aligned ray lights its own column only: a closed column needs no light.)
-        if (k < s.colFirst[i] || k > s.colLast[i] || !open)
-        {
-          continue;
-        }
-        const double u = i * view.du;
-        const glm::dvec3 p = this->At(base, u, t);
-        const float d = plane.Density(p.x, p.y);
-        if (d < 0.0f)
-        {
-          continue;
-        }
-        const int idx = tab->Index(d);
-        if (tab->empty[idx])
-        {
-          continue; // empty space: nothing absorbed, scattered or reflected
-        }
-        const float incident = !opt.shadows ? 1.0f : aligned ? rays.T[i - iLo] : rays.Light(t, u);
-        const glm::vec3 e =
-          detail::Emission<Shade>(*tab, idx, incident, light, refl, plane, view, p.x, p.y, u, t);
-        s.color[3 * i] += s.viewT[i] * e.x;
-        s.color[3 * i + 1] += s.viewT[i] * e.y;
-        s.color[3 * i + 2] += s.viewT[i] * e.z;
-        s.viewT[i] *= 1.0f - tab->viewAlpha[idx];
-        if (aligned)
-        {
-          this->AbsorbRay(rays, i - iLo, d, view.dt);
-        }
-      }
-      if (!anyOpen)
-      {
-        break; // adaptive termination: every column of the plane is opaque
-      }
-      if (opt.shadows && !aligned)
-      {
-        this->Absorb(rays, plane, base, t, view.dt, true);
-      }
-    }
+    return !light.positional && std::abs(light.direction.x) <= 1e-9 * light.direction.y;
   }
 
   /// Light in any other place (beside, behind or inside the volume): the
@@ -715,7 +806,8 @@ private:
         const double tLo = view.tMin, tHi = view.tMin + (nT - 1) * dt;
         if (!pos)
         {
-          rays.Parallel(light.direction.y / light.direction.x, iLo * du, iHi * du, tLo, tHi, dt);
+          rays.Parallel(light.direction.y / light.direction.x, iLo * du, iHi * du, tLo, tHi,
+            dt * opt.lightRaySpacing);
         }
         else
         {
@@ -743,7 +835,7 @@ private:
           }
           sLo = std::max(sLo, -1.0);
           sHi = std::min(sHi, 1.0);
-          rays.Diverging(uL, tL, sLo, std::max(sLo, sHi), aFar, dt);
+          rays.Diverging(uL, tL, sLo, std::max(sLo, sHi), aFar, dt * opt.lightRaySpacing);
         }
         const int iFirst = pos ? (dir > 0 ? std::max(iLo, static_cast<int>(std::floor(uL / du)) + 1)
                                           : std::min(iHi, static_cast<int>(std::ceil(uL / du)) - 1))
@@ -806,7 +898,11 @@ private:
       return false;
     }
     plane.vol = vol;
-    const double zc = std::min(std::max(z, 0.0), static_cast<double>(nz - 1));
+    double zc = std::min(std::max(z, 0.0), static_cast<double>(nz - 1));
+    if (std::abs(zc - std::round(zc)) < 1e-7)
+    {
+      zc = std::round(zc); // on a slice (to rounding): one slice to read, not two
+    }
     plane.k0 = std::min(static_cast<int>(zc), std::max(nz - 2, 0));
     plane.k1 = std::min(plane.k0 + 1, nz - 1);
     plane.f = static_cast<float>(zc - plane.k0);
@@ -817,6 +913,7 @@ private:
 
 } // namespace slitlight
 
+#include "SlitLightComposite.h"   // Renderer's front-to-back pass
 #include "SlitLightPerspective.h" // Renderer's perspective rows
 #include "SlitLightProjection.h"  // Renderer's blend modes other than composite
 

@@ -284,10 +284,12 @@ void Renderer::FanRow(int j, float* out, Scratch& s) const
       const float alpha = 1.0f - detail::LightTransmittance(*tab, idx, static_cast<float>(ds));
       const float* c = &tab->color[3 * idx];
       const glm::vec3 colour(c[0], c[1], c[2]);
-      detail::Sample smp{ alpha, glm::vec3(0.0f), alpha * colour };
+      detail::Sample smp{ alpha, glm::vec3(0.0f), alpha * colour,
+        opt.shadows ? static_cast<float>(detail::SelfShadowing(alpha)) : 1.0f };
       if (tab->explicitScattering)
       {
-        smp.scattering = glm::vec3(tab->scatteringPerUnit[idx] * static_cast<float>(ds / unit));
+        smp.scattering = glm::vec3(static_cast<float>(
+          detail::ExplicitScattering(tab->scatteringPerUnit[idx], tab->extinction[idx], ds, unit)));
       }
       else
       {

@@ -21,6 +21,7 @@ struct Prepared
   double indexToWorld[16];
   double toSource[16] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1 }; // index -> input index
   vtkMTimeType builtFrom = 0; // the modification time of what it was built from
+  bool sobel = false;         // the gradient estimator used
 };
 
 /// Runs fn(b, e) over [first, last) with vtkSMPTools, on `threads` threads (0: default).
@@ -38,12 +39,14 @@ void ParallelFor(int threads, vtkIdType first, vtkIdType last, vtkIdType grain, 
   }
 }
 
-inline void ComputeGradients(Prepared& v, int threads)
+/// Gradients by central differences, or by the 3x3x3 Sobel operator.
+inline void ComputeGradients(Prepared& v, bool sobel, int threads)
 {
   v.gradient.resize(3 * v.density.size());
+  v.sobel = sobel;
   ParallelFor(threads, 0, v.dims[2], 1, [&](vtkIdType b, vtkIdType e) {
-    slitlight::CentralDifferences(v.density.data(), v.dims, v.gradient.data(), static_cast<int>(b),
-      static_cast<int>(e));
+    (sobel ? slitlight::SobelGradient : slitlight::CentralDifferences)(
+      v.density.data(), v.dims, v.gradient.data(), static_cast<int>(b), static_cast<int>(e));
   });
 }
 

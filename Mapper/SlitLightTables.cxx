@@ -11,7 +11,7 @@
 namespace slitlight
 {
 void BuildTables(vtkVolumeProperty* property, vtkPiecewiseFunction* scattering, double lo,
-  double hi, int tableSize, double step, Tables& tab)
+  double hi, int tableSize, double step, bool shadows, Tables& tab)
 {
   const int n = std::max(tableSize, 2);
   tab.size = n;
@@ -23,6 +23,7 @@ void BuildTables(vtkVolumeProperty* property, vtkPiecewiseFunction* scattering, 
   tab.opacity.assign(n, 0.0f);
   tab.color.assign(3 * n, 0.0f);
   tab.scatteringPerUnit.assign(n, 0.0f);
+  tab.litWeight.assign(n, 1.0f);
   tab.explicitScattering = scattering != nullptr;
 
   vtkPiecewiseFunction* opacity = property->GetScalarOpacity(0);
@@ -59,13 +60,19 @@ void BuildTables(vtkVolumeProperty* property, vtkPiecewiseFunction* scattering, 
     }
     const double fs = scattering ? std::min(std::max(scattering->GetValue(s), 0.0), 1.0) : 0.0;
     tab.scatteringPerUnit[i] = static_cast<float>(fs);
+    // An explicit f_s over one step, seen through the step's own absorption.
+    const double fsStep = detail::ExplicitScattering(fs, tab.extinction[i], step, unit);
+    if (shadows)
+    {
+      tab.litWeight[i] = static_cast<float>(detail::SelfShadowing(aView));
+    }
     for (int c = 0; c < 3; ++c)
     {
       const double colour = std::isfinite(rgb[c]) ? std::min(std::max(rgb[c], 0.0), 1.0) : 0.0;
       tab.reflectance[3 * i + c] = static_cast<float>(aView * colour);
       tab.color[3 * i + c] = static_cast<float>(colour);
       tab.scattering[3 * i + c] =
-        static_cast<float>(scattering ? fs * exponent : aView * colour);
+        static_cast<float>(scattering ? fsStep : aView * colour);
     }
     const float* sc = &tab.scattering[3 * i];
     tab.empty[i] = tab.viewAlpha[i] == 0.0f && tab.extinction[i] == 0.0f && sc[0] == 0.0f &&

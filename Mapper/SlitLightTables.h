@@ -14,10 +14,11 @@ namespace slitlight
  * scalars spread over the density window [lo, hi]. step is the view-ray
  * sample distance; opacities are corrected from ScalarOpacityUnitDistance
  * to it, as VTK's mappers do. scattering, when given, replaces the default
- * f_s = opacity x colour.
+ * f_s = opacity x colour. With shadows, the light a step absorbs before it
+ * scatters is accounted for (Tables::litWeight).
  */
 void BuildTables(vtkVolumeProperty* property, vtkPiecewiseFunction* scattering, double lo,
-  double hi, int tableSize, double step, Tables& tables);
+  double hi, int tableSize, double step, bool shadows, Tables& tables);
 }
 
 #endif

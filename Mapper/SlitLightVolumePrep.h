@@ -59,6 +59,46 @@ inline void CentralDifferences(
   }
 }
 
+/// The 3x3x3 Sobel gradient in index units: central differences along each
+/// axis smoothed by (1 2 1) / 4 along the other two; borders clamped.
+inline void SobelGradient(const float* d, const int dims[3], float* grad, int kBegin, int kEnd)
+{
+  const std::ptrdiff_t n[3] = { dims[0], dims[1], dims[2] };
+  auto at = [&](std::ptrdiff_t i, std::ptrdiff_t j, std::ptrdiff_t k) {
+    i = std::min(std::max(i, std::ptrdiff_t(0)), n[0] - 1);
+    j = std::min(std::max(j, std::ptrdiff_t(0)), n[1] - 1);
+    k = std::min(std::max(k, std::ptrdiff_t(0)), n[2] - 1);
+    return d[i + n[0] * (j + n[1] * k)];
+  };
+  const float w[3] = { 0.25f, 0.5f, 0.25f };
+  for (std::ptrdiff_t k = kBegin; k < kEnd; ++k)
+  {
+    for (std::ptrdiff_t j = 0; j < n[1]; ++j)
+    {
+      for (std::ptrdiff_t i = 0; i < n[0]; ++i)
+      {
+        float g[3] = { 0.0f, 0.0f, 0.0f };
+        for (int b = -1; b <= 1; ++b)
+        {
+          for (int c = -1; c <= 1; ++c)
+          {
+            const float wbc = w[b + 1] * w[c + 1];
+            g[0] += wbc * (at(i + 1, j + b, k + c) - at(i - 1, j + b, k + c));
+            g[1] += wbc * (at(i + b, j + 1, k + c) - at(i + b, j - 1, k + c));
+            g[2] += wbc * (at(i + b, j + c, k + 1) - at(i + b, j + c, k - 1));
+          }
+        }
+        const std::ptrdiff_t o = 3 * (i + n[0] * (j + n[1] * k));
+        for (int a = 0; a < 3; ++a)
+        {
+          // Half the difference over two voxels; zero along an axis of one voxel.
+          grad[o + a] = n[a] > 1 ? 0.5f * g[a] : 0.0f;
+        }
+      }
+    }
+  }
+}
+
 } // namespace slitlight
 
 #endif

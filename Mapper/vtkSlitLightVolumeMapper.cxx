@@ -68,6 +68,7 @@ struct vtkSlitLightVolumeMapper::Internals
   double windowUsed[2] = { 0.0, 0.0 };
   bool gradientsWanted = false;
   slitlight::Tables tables;
+  slitlight::FrameTables frameTables;
   std::vector<unsigned char> texture; // what Render() draws
   std::vector<float> coarse;          // the computed pixels at an image sample distance > 1
   std::vector<float> depth;           // the depth buffer at the computed pixels
@@ -111,6 +112,25 @@ void Normalize(vtkDataArray* scalars, int component, const double window[2], int
   slitlight::ParallelFor(threads, 0, n, 65536, [&](vtkIdType b, vtkIdType e) {
     slitlight::NormalizeDensity(p, n, stride, window[0], window[1], out.data(), b, e);
   });
+}
+}
+
+namespace
+{
+/// The finest world spacing of a volume's x and y index axes.
+double InPlaneSpacing(const slitlight::Prepared& v)
+{
+  double spacing = VTK_DOUBLE_MAX;
+  for (int a = 0; a < 2; ++a)
+  {
+    const double* m = v.indexToWorld;
+    const double len = std::sqrt(m[a] * m[a] + m[4 + a] * m[4 + a] + m[8 + a] * m[8 + a]);
+    if (v.dims[a] > 1 && len > 0.0)
+    {
+      spacing = std::min(spacing, len);
+    }
+  }
+  return spacing == VTK_DOUBLE_MAX ? 1.0 : spacing;
 }
 }
 
@@ -272,7 +292,7 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
   {
     minSpacing = 1.0;
   }
-  double step = this->SampleDistance > 0.0 ? this->SampleDistance : minSpacing;
+  double step = this->SampleDistance > 0.0 ? this->SampleDistance : minSpacing / this->SamplesPerVoxel;
 
   // Level of detail, as vtkFixedPointVolumeRayCastMapper: with
   // AutoAdjustSampleDistances on, an interactive render (allocated time
@@ -305,10 +325,11 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
   this->LastInteractive = interactive;
   this->LastImageSampleDistance = imageStep;
   this->LastSampleDistance = step;
-  const int cw = std::max(1, static_cast<int>(std::ceil(width / imageStep - 1e-9)));
-  const int ch = std::max(1, static_cast<int>(std::ceil(height / imageStep - 1e-9)));
-
-  const slitlight::ImageFrame frame = slitlight::CameraFrame(parallel, cw, ch);
+  // The computed image's grid: every imageStep-th pixel, or (below) one
+  // plane per slice; it is resampled onto the pixels at the end.
+  const slitlight::ImageFrame pixels = slitlight::CameraFrame(parallel, width, height);
+  slitlight::ImageGrid grid = slitlight::UniformGrid(width, height, imageStep);
+  slitlight::ImageFrame frame = slitlight::GridFrame(pixels, grid);
   // The light: the renderer's first switched-on light, or a headlight.
   slitlight::Renderer kernel;
   ren->UpdateLightsGeometryToFollowCamera();
@@ -336,37 +357,23 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
     vtkWarningMacro("Gradient opacity is not supported yet: it is ignored.");
     this->WarnedGradientOpacity = true;
   }
-  if (light)
-  {
-    bool offPlane = false;
-    kernel.light = slitlight::PlaneLight(frame, light, offPlane);
-    if (offPlane && !this->WarnedDirectionalOffPlane)
-    {
-      vtkWarningMacro("The directional light leaves the slice planes; its direction is "
-                      "projected onto them (the slit light is parallel to the view-up).");
-      this->WarnedDirectionalOffPlane = true;
-    }
-  }
-  else
-  {
-    kernel.light = slitlight::Headlight();
-  }
-  kernel.light.ambient = kernel.light.color * static_cast<float>(property->GetAmbient(0));
-
   kernel.opt.blend = blend;
   kernel.opt.shadows = this->Shadows != 0;
   kernel.opt.shade = shade;
   kernel.opt.termination = static_cast<float>(this->TerminationThreshold);
+  kernel.opt.doubleAccumulation = this->DoublePrecision != 0;
+  kernel.opt.exactPow = this->DoublePrecision != 0;
+  kernel.opt.lightRaySpacing = this->LightRaySpacing;
 
   slitlight::View view;
-  view.width = cw;
-  view.height = ch;
+  view.width = grid.width;
+  view.height = grid.height;
   view.dt = step;
   bool perspective = false;
   if (!cam->GetParallelProjection())
   {
     kernel.view = view;
-    slitlight::SetUpPerspective(cam, static_cast<double>(cw) / ch, impl.source.indexToWorld,
+    slitlight::SetUpPerspective(cam, static_cast<double>(grid.width) / grid.height, impl.source.indexToWorld,
       impl.source.dims, light, kernel.view.persp);
     perspective = blend == slitlight::Blend::Composite;
     if (!perspective && !this->WarnedPerspective)
@@ -410,13 +417,46 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
     volume = &impl.resliced;
     slitlight::PlaneView(frame, volume->indexToWorld, volume->dims, step, view);
   }
-  if (shade && volume->gradient.empty())
+  if (!perspective && this->PlaneSampling == SLICE_PLANES)
   {
-    slitlight::ComputeGradients(*volume, this->NumberOfThreads);
+    // The paper's one plane per slice, one column per voxel.
+    slitlight::View pixelView;
+    pixelView.width = width;
+    pixelView.height = height;
+    slitlight::PlaneView(pixels, volume->indexToWorld, volume->dims, step, pixelView);
+    grid = slitlight::SliceGrid(
+      pixelView, volume->dims[2], InPlaneSpacing(*volume) / pixels.du, imageStep);
+    frame = slitlight::GridFrame(pixels, grid);
+    view.width = grid.width;
+    view.height = grid.height;
+    slitlight::PlaneView(frame, volume->indexToWorld, volume->dims, step, view);
+  }
+  const int cw = grid.width, ch = grid.height;
+  if (light)
+  {
+    bool offPlane = false;
+    kernel.light = slitlight::PlaneLight(frame, light, offPlane);
+    if (offPlane && !this->WarnedDirectionalOffPlane)
+    {
+      vtkWarningMacro("The directional light leaves the slice planes; its direction is "
+                      "projected onto them (the slit light is parallel to the view-up).");
+      this->WarnedDirectionalOffPlane = true;
+    }
+  }
+  else
+  {
+    kernel.light = slitlight::Headlight();
+  }
+  kernel.light.ambient = kernel.light.color * static_cast<float>(property->GetAmbient(0));
+  const bool sobel = this->GradientEstimator == SOBEL;
+  if (shade && (volume->gradient.empty() || volume->sobel != sobel))
+  {
+    slitlight::ComputeGradients(*volume, sobel, this->NumberOfThreads);
   }
 
   slitlight::BuildTables(
-    property, this->ScatteringFunction, window[0], window[1], this->LookupTableSize, step, impl.tables);
+    property, this->ScatteringFunction, window[0], window[1], this->LookupTableSize, step,
+    this->Shadows != 0, impl.tables);
 
   slitlight::Volume kv;
   if (!this->SetUpRegion(input, volume->toSource, kv.region))
@@ -436,14 +476,14 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
   kernel.view.persp.enabled = perspective;
   if (depth && (cam->GetParallelProjection() || perspective))
   {
-    // The depth at each computed pixel's centre.
+    // The depth at each computed pixel's centre (the nearest pixel's).
     impl.depth.resize(static_cast<size_t>(cw) * ch);
     for (int j = 0; j < ch; ++j)
     {
-      const int y = std::min(height - 1, static_cast<int>((j + 0.5) * height / ch));
+      const int y = std::min(height - 1, std::max(0, static_cast<int>(std::floor(grid.y0 + j * grid.sy + 0.5))));
       for (int i = 0; i < cw; ++i)
       {
-        const int x = std::min(width - 1, static_cast<int>((i + 0.5) * width / cw));
+        const int x = std::min(width - 1, std::max(0, static_cast<int>(std::floor(grid.x0 + i * grid.sx + 0.5))));
         impl.depth[static_cast<size_t>(j) * cw + i] = depth[static_cast<size_t>(y) * width + x];
       }
     }
@@ -455,6 +495,7 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
   kernel.refl.diffuse = static_cast<float>(property->GetDiffuse(0));
   kernel.refl.specular = static_cast<float>(property->GetSpecular(0));
   kernel.refl.power = static_cast<float>(property->GetSpecularPower(0));
+  kernel.PrepareFrame(impl.frameTables);
 
   // The image: one float RGBA array, row 0 at the bottom.
   this->Image->Initialize();
@@ -467,7 +508,7 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
 
   // Rows in chunks, so that progress is reported and an abort is seen
   // between them (VTK's events are raised from this thread only).
-  const bool fullSize = cw == width && ch == height;
+  const bool fullSize = grid.FullSize(width, height);
   impl.coarse.resize(fullSize ? 0 : 4 * static_cast<size_t>(cw) * ch);
   RowFunctor rows;
   rows.renderer = &kernel;
@@ -488,7 +529,10 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
   }
   if (!fullSize)
   {
-    slitlight::Upsample(impl.coarse.data(), cw, ch, rgba->GetPointer(0), width, height);
+    float* out = rgba->GetPointer(0);
+    slitlight::ParallelFor(this->NumberOfThreads, 0, height, 16, [&](vtkIdType b, vtkIdType e) {
+      slitlight::Resample(impl.coarse.data(), grid, out, width, static_cast<int>(b), static_cast<int>(e));
+    });
   }
   this->InvokeEvent(vtkCommand::EndEvent, nullptr);
 
@@ -680,6 +724,45 @@ void vtkSlitLightVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
   this->DisplayHelper->RenderTexture(vol, ren, size, size, size, origin, requestedDepth, tex);
 }
 
+void vtkSlitLightVolumeMapper::SetPreset(int preset)
+{
+  // Chosen from bench/accuracy.py's measurements (docs/accuracy.md).
+  struct Values
+  {
+    double samplesPerVoxel;
+    int planes;
+    double imageStep, termination;
+    int table;
+    double lightRays;
+    int precision;
+  };
+  static const Values presets[] = {
+    { 0.5, SLICE_PLANES, 1.0, 0.02, 1024, 1.0, 0 },    // fast
+    { 1.0, SLICE_PLANES, 1.0, 0.002, 4096, 1.0, 0 },   // balanced
+    { 2.0, PIXEL_PLANES, 1.0, 0.0005, 16384, 1.0, 0 }, // accurate
+    { 8.0, PIXEL_PLANES, 1.0, 0.0, 65536, 0.25, 1 },   // reference
+  };
+  if (preset < PRESET_FAST || preset > PRESET_REFERENCE)
+  {
+    vtkErrorMacro("Unknown preset " << preset << ": use 0 (fast), 1 (balanced), 2 (accurate) or 3 (reference).");
+    return;
+  }
+  const Values& v = presets[preset];
+  this->SetSampleDistance(0.0);
+  this->SetSamplesPerVoxel(v.samplesPerVoxel);
+  this->SetPlaneSampling(v.planes);
+  this->SetImageSampleDistance(v.imageStep);
+  this->SetMinimumImageSampleDistance(v.imageStep);
+  this->SetTerminationThreshold(v.termination);
+  this->SetLookupTableSize(v.table);
+  this->SetLightRaySpacing(v.lightRays);
+  this->SetDoublePrecision(v.precision);
+  if (preset == PRESET_REFERENCE)
+  {
+    this->SetAutoAdjustSampleDistances(0);
+  }
+}
+
 void vtkSlitLightVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
@@ -687,6 +770,12 @@ void vtkSlitLightVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "SampleDistance: " << this->SampleDistance << "\n";
   os << indent << "TerminationThreshold: " << this->TerminationThreshold << "\n";
   os << indent << "LookupTableSize: " << this->LookupTableSize << "\n";
+  os << indent << "SamplesPerVoxel: " << this->SamplesPerVoxel << "\n";
+  os << indent << "PlaneSampling: " << (this->PlaneSampling == SLICE_PLANES ? "slices" : "pixels") << "\n";
+  os << indent << "GradientEstimator: "
+     << (this->GradientEstimator == SOBEL ? "Sobel" : "central differences") << "\n";
+  os << indent << "LightRaySpacing: " << this->LightRaySpacing << "\n";
+  os << indent << "DoublePrecision: " << this->DoublePrecision << "\n";
   os << indent << "DensityWindow: " << this->DensityWindow[0] << ", " << this->DensityWindow[1]
      << "\n";
   os << indent << "ScatteringFunction: " << this->ScatteringFunction << "\n";

@@ -118,6 +118,98 @@ public:
 
   ///@{
   /**
+   * Samples per voxel along the view rays when SampleDistance is 0: the
+   * step is the smallest voxel spacing divided by this (default 1).
+   */
+  vtkSetClampMacro(SamplesPerVoxel, double, 0.01, 1024.0);
+  vtkGetMacro(SamplesPerVoxel, double);
+  ///@}
+
+  /// Where the slice planes lie (see SetPlaneSampling).
+  enum PlaneSamplingMode
+  {
+    PIXEL_PLANES = 0,
+    SLICE_PLANES = 1
+  };
+
+  ///@{
+  /**
+   * PIXEL_PLANES (the default): one slice plane per image row (every
+   * ImageSampleDistance-th row), interpolated between the volume's slices.
+   * SLICE_PLANES: the paper's one plane per slice and one image column per
+   * voxel (never closer than ImageSampleDistance pixels), resampled onto the
+   * pixels afterwards; much less work where a voxel covers several pixels,
+   * at the cost of bilinear image interpolation. Perspective views always
+   * use pixel planes.
+   */
+  vtkSetClampMacro(PlaneSampling, int, PIXEL_PLANES, SLICE_PLANES);
+  vtkGetMacro(PlaneSampling, int);
+  void SetPlaneSamplingToPixels() { this->SetPlaneSampling(PIXEL_PLANES); }
+  void SetPlaneSamplingToSlices() { this->SetPlaneSampling(SLICE_PLANES); }
+  ///@}
+
+  /// How the surface normal is estimated.
+  enum GradientEstimatorType
+  {
+    CENTRAL_DIFFERENCES = 0,
+    SOBEL = 1
+  };
+
+  ///@{
+  /**
+   * The gradient estimator for shading: CENTRAL_DIFFERENCES (the default)
+   * or SOBEL (3x3x3, smoother on noisy data).
+   */
+  vtkSetClampMacro(GradientEstimator, int, CENTRAL_DIFFERENCES, SOBEL);
+  vtkGetMacro(GradientEstimator, int);
+  void SetGradientEstimatorToCentralDifferences() { this->SetGradientEstimator(CENTRAL_DIFFERENCES); }
+  void SetGradientEstimatorToSobel() { this->SetGradientEstimator(SOBEL); }
+  ///@}
+
+  ///@{
+  /**
+   * Spacing of the light rays (ABSORP_PATH1's resolution) in image columns
+   * (or depth samples) on the farthest line they reach (default 1).
+   */
+  vtkSetClampMacro(LightRaySpacing, double, 0.0625, 16.0);
+  vtkGetMacro(LightRaySpacing, double);
+  ///@}
+
+  ///@{
+  /**
+   * Accumulate the view rays (ABSORP_PATH2) in double and evaluate the
+   * specular power exactly (default off: float and a 16384-entry table).
+   */
+  vtkSetClampMacro(DoublePrecision, vtkTypeBool, 0, 1);
+  vtkGetMacro(DoublePrecision, vtkTypeBool);
+  vtkBooleanMacro(DoublePrecision, vtkTypeBool);
+  ///@}
+
+  /// Speed-and-accuracy presets (docs/accuracy.md gives their time and error).
+  enum PresetType
+  {
+    PRESET_FAST = 0,
+    PRESET_BALANCED = 1,
+    PRESET_ACCURATE = 2,
+    PRESET_REFERENCE = 3
+  };
+
+  /**
+   * Sets SampleDistance (0), SamplesPerVoxel, PlaneSampling,
+   * ImageSampleDistance (and its minimum), TerminationThreshold,
+   * LookupTableSize, LightRaySpacing and DoublePrecision to a preset.
+   * REFERENCE is the converged reference the presets are measured against
+   * (it also turns AutoAdjustSampleDistances off, so that interaction never
+   * coarsens it). Interpolation stays the volume property's.
+   */
+  void SetPreset(int preset);
+  void SetPresetToFast() { this->SetPreset(PRESET_FAST); }
+  void SetPresetToBalanced() { this->SetPreset(PRESET_BALANCED); }
+  void SetPresetToAccurate() { this->SetPreset(PRESET_ACCURATE); }
+  void SetPresetToReference() { this->SetPreset(PRESET_REFERENCE); }
+
+  ///@{
+  /**
    * The density window: scalars in [lo, hi] map linearly to densities in
    * [0, 1], others are clamped. hi <= lo (the default 0, 0) means the
    * input's scalar range.
@@ -220,6 +312,11 @@ protected:
   double SampleDistance = 0.0;
   double TerminationThreshold = 0.002;
   int LookupTableSize = 4096;
+  double SamplesPerVoxel = 1.0;
+  int PlaneSampling = PIXEL_PLANES;
+  int GradientEstimator = CENTRAL_DIFFERENCES;
+  double LightRaySpacing = 1.0;
+  vtkTypeBool DoublePrecision = 0;
   double DensityWindow[2] = { 0.0, 0.0 };
   vtkPiecewiseFunction* ScatteringFunction = nullptr;
   int NumberOfThreads = 0;

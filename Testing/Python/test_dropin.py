@@ -151,7 +151,7 @@ def test_cropped_voxels_cast_no_shadow():
     s.mapper.SetCroppingRegionPlanes(-1.0, 100.0, 20.0, 100.0, -1.0, 100.0)
     s.mapper.SetCroppingRegionFlagsToSubVolume()
     lit = s.render()[3, :, 0]
-    assert lit[34] > 0.9 and np.all(lit[5:60] > 0.9)
+    assert lit[34] > 0.45 and np.all(lit[5:60] > 0.45)  # an opaque lit plate returns 1/2
 
 
 @pytest.mark.parametrize("elevation", [0.0, 30.0])

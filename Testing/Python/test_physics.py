@@ -44,8 +44,10 @@ def test_empty_volume_is_black():
 
 def test_homogeneous_slab_matches_closed_form():
     # Constant density, opacity alpha per unit length, headlight along the
-    # view: sample k gets light (1-a)^k and is seen through (1-a)^k, so a
-    # column returns sum_k a (1-a)^(2k) and its opacity is 1 - (1-a)^N.
+    # view: sample k gets light (1-a)^k and is seen through (1-a)^k, and its
+    # own step absorbs the light as it scatters it (1 - a/2, the exact
+    # integral over the step), so a column returns
+    # sum_k a (1 - a/2) (1-a)^(2k) and its opacity is 1 - (1-a)^N.
     alpha, n = 0.1, 16
     a = np.ones((8, n, 16), np.float32)
     prop = step_property(threshold=0.5, opacity=alpha, unit=1.0)
@@ -53,7 +55,7 @@ def test_homogeneous_slab_matches_closed_form():
     directional(s.ren, (0.0, 1.0, 0.0))
     img = s.render()
     q = (1 - alpha) ** 2
-    expected = alpha * (1 - q ** n) / (1 - q)
+    expected = alpha * (1 - alpha / 2) * (1 - q ** n) / (1 - q)
     centre = img[8, 16]
     assert centre[0] == pytest.approx(expected, rel=1e-5)
     assert centre[3] == pytest.approx(1 - (1 - alpha) ** n, rel=1e-5)
@@ -114,7 +116,8 @@ def test_directional_shadow_lands_where_the_geometry_puts_it():
     t = math.tan(theta)
     x0, x1 = 19.5 + 28 * t, 28.5 + 30 * t
     lit = row[50]
-    assert lit > 0.5
+    # An opaque lit plate returns half the light: int_0^inf sigma e^(-2 sigma s) ds.
+    assert lit == pytest.approx(0.5, abs=0.02)
     shadow = [i for i in range(64) if x0 + 1.5 <= s.pixel_x(i) <= x1 - 1.5]
     assert max(row[i] for i in shadow) < 0.05 * lit
     # From column 28 on, the plate is not hidden behind the block.

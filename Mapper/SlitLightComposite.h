@@ -1,0 +1,415 @@
+// SlitLightComposite.h: section 3.3's front-to-back pass over one slice
+// plane of a parallel view, specialised at compile time for the terms the
+// scene turns on (a term that is off costs nothing: no branch per voxel, no
+// gradient, no pow). Included at the end of SlitLightKernel.h.
+//
+// The two arrays of the paper: ABSORP_PATH1, the transmittance of every
+// light ray up to the current line of voxels (a RayBundle, or one value per
+// column for light along the view), and ABSORP_PATH2, the transmittance of
+// every view ray (per image column), with the colour each has gathered.
+#ifndef SlitLightComposite_h
+#define SlitLightComposite_h
+
+#include <cstdint>
+#include <cstring>
+
+namespace slitlight
+{
+
+namespace detail
+{
+/// e^x for x <= 0 to about 2e-7 relative, inlinable: the light rays need one
+/// per ray per line of voxels.
+SLITLIGHT_INLINE float FastExp(float x)
+{
+  if (!(x > -87.0f))
+  {
+    return 0.0f; // (also NaN) beyond float's normal range: no denormals
+  }
+  const float n = std::floor(x * 1.44269504f + 0.5f);
+  const float r = x - n * 0.693145751953125f - n * 1.428606765330187e-06f;
+  // e^r on [-ln2/2, ln2/2]: Taylor to degree 6.
+  const float p = 1.0f +
+    r * (1.0f + r * (0.5f + r * (1.0f / 6 + r * (1.0f / 24 + r * (1.0f / 120 + r * (1.0f / 720))))));
+  int32_t bits = (static_cast<int32_t>(n) + 127) << 23;
+  float scale;
+  std::memcpy(&scale, &bits, sizeof scale);
+  return p * scale;
+}
+
+/// In-plane lookups of the density and its gradient for one plane.
+template <Sampling S>
+struct SliceLookup
+{
+  const float *d0 = nullptr, *d1 = nullptr; // the plane's two slices (the same for OnSlice)
+  const float *g0 = nullptr, *g1 = nullptr; // their gradients (3 per voxel), or null
+  float f = 0.0f;                           // weight of d1
+  int nx = 1;
+  int di = 0, dj = 0;                       // offsets to the next voxel in x and y (0 for one voxel)
+  float xMax = 0.0f, yMax = 0.0f;
+
+  void SetUp(const Plane& plane)
+  {
+    const Volume& v = *plane.vol;
+    const size_t slice = static_cast<size_t>(v.dims[0]) * v.dims[1];
+    nx = v.dims[0];
+    di = v.dims[0] > 1 ? 1 : 0;
+    dj = v.dims[1] > 1 ? v.dims[0] : 0;
+    xMax = static_cast<float>(v.dims[0] - 1);
+    yMax = static_cast<float>(v.dims[1] - 1);
+    f = plane.f;
+    int k0 = plane.k0, k1 = plane.k1;
+    if (S == Sampling::Nearest)
+    {
+      k0 = k1 = f < 0.5f ? plane.k0 : plane.k1;
+    }
+    d0 = v.density + k0 * slice;
+    d1 = v.density + k1 * slice;
+    g0 = v.gradient ? v.gradient + 3 * plane.k0 * slice : nullptr;
+    g1 = v.gradient ? v.gradient + 3 * plane.k1 * slice : nullptr;
+  }
+
+  /// The cell of (x, y): its first voxel and the weights (x, y are clamped).
+  SLITLIGHT_INLINE void Cell(float& x, float& y, size_t& at, float& fx, float& fy) const
+  {
+    x = std::min(std::max(x, 0.0f), xMax);
+    y = std::min(std::max(y, 0.0f), yMax);
+    const int i = std::min(static_cast<int>(x), std::max(nx - 2, 0));
+    const int j = std::min(static_cast<int>(y), std::max(static_cast<int>(yMax) - 1, 0));
+    fx = x - i;
+    fy = y - j;
+    at = static_cast<size_t>(j) * nx + i;
+  }
+
+  SLITLIGHT_INLINE float Density(float x, float y) const
+  {
+    if (S == Sampling::Nearest)
+    {
+      x = std::min(std::max(x, 0.0f), xMax);
+      y = std::min(std::max(y, 0.0f), yMax);
+      return d0[static_cast<size_t>(y + 0.5f) * nx + static_cast<size_t>(x + 0.5f)];
+    }
+    size_t at;
+    float fx, fy;
+    this->Cell(x, y, at, fx, fy);
+    auto bilinear = [&](const float* p) {
+      p += at;
+      return Lerp(Lerp(p[0], p[di], fx), Lerp(p[dj], p[dj + di], fx), fy);
+    };
+    const float a = bilinear(d0);
+    return S == Sampling::OnSlice ? a : Lerp(a, bilinear(d1), f);
+  }
+
+  /// The interpolated gradient in index units (trilinear between the
+  /// plane's two slices, also for nearest-neighbour densities).
+  SLITLIGHT_INLINE glm::vec3 Gradient(float x, float y) const
+  {
+    size_t at;
+    float fx, fy;
+    this->Cell(x, y, at, fx, fy);
+    auto bilinear = [&](const float* g) {
+      const float* p = g + 3 * at;
+      const int i3 = 3 * di, j3 = 3 * dj;
+      glm::vec3 r;
+      for (int c = 0; c < 3; ++c)
+      {
+        r[c] = Lerp(Lerp(p[c], p[i3 + c], fx), Lerp(p[j3 + c], p[j3 + i3 + c], fx), fy);
+      }
+      return r;
+    };
+    const glm::vec3 a = bilinear(g0);
+    return S == Sampling::OnSlice ? a : glm::mix(a, bilinear(g1), f);
+  }
+};
+
+/// The reflection of the slit light in a parallel view (equations 4-7),
+/// with what does not change within a frame worked out once.
+template <Shading H, bool Positional>
+struct Shader
+{
+  glm::mat3 toView{ 1.0f };  // index gradient -> (u, t, up)
+  glm::vec3 lightDir{ 0.0f }; // directional: unit vector to the light
+  glm::vec2 lightPos{ 0.0f }; // positional: (u, t) of the slit
+  float diffuse = 0.0f, specular = 0.0f, power = 1.0f;
+  const float* powTable = nullptr; // x^power on [0, 1], powSize entries; null: std::pow
+  int powSize = 0;
+
+  SLITLIGHT_INLINE float Pow(float x) const
+  {
+    if (!powTable)
+    {
+      return std::pow(x, power);
+    }
+    const float c = x * (powSize - 1);
+    const int i = std::min(static_cast<int>(c), powSize - 2);
+    return Lerp(powTable[i], powTable[i + 1], c - i);
+  }
+
+  /// The Phong weight of a sample with index gradient g at (u, t): diffuse
+  /// x reflectance plus specular x alpha, per colour channel.
+  SLITLIGHT_INLINE glm::vec3 Phong(const glm::vec3& g, float u, float t, const float* reflectance, float alpha) const
+  {
+    glm::vec3 n = toView * g;
+    const float len2 = glm::dot(n, n);
+    if (!(len2 > 1e-24f))
+    {
+      return glm::vec3(0.0f); // no surface: no reflection (and no NaN)
+    }
+    n *= 1.0f / std::sqrt(len2);
+    if (n.y > 0.0f)
+    {
+      n = -n; // two-sided: the normal faces the viewer (V = -t)
+    }
+    glm::vec3 l = lightDir;
+    if (Positional)
+    {
+      const glm::vec2 toLight(lightPos.x - u, lightPos.y - t);
+      const float d = glm::length(toLight);
+      l = d > 0.0f ? glm::vec3(toLight / d, 0.0f) : glm::vec3(0.0f, -1.0f, 0.0f);
+    }
+    const float ndotl = glm::dot(n, l);
+    glm::vec3 w = diffuse * std::max(ndotl, 0.0f) * glm::vec3(reflectance[0], reflectance[1], reflectance[2]);
+    if (H == Shading::Phong)
+    {
+      // R.V with V = (0, -1, 0): minus the t component of R = 2 (n.l) n - l.
+      const float rdotv = std::max(-(2.0f * ndotl * n.y - l.y), 0.0f);
+      w += glm::vec3(specular * alpha * this->Pow(rdotv));
+    }
+    return w;
+  }
+};
+
+} // namespace detail
+
+template <Sampling S, Incident I, Shading H, bool Positional, typename Acc>
+void Renderer::Composite(const detail::Plane& plane, const CompositePlane& cp, Scratch& s) const
+{
+  detail::SliceLookup<S> look;
+  look.SetUp(plane);
+  detail::Shader<H, Positional> shader;
+  if (H != Shading::Off)
+  {
+    shader.toView = glm::mat3(view.gradientToView);
+    shader.lightDir = glm::vec3(-static_cast<float>(light.direction.x), -static_cast<float>(light.direction.y), 0.0f);
+    shader.lightPos = glm::vec2(light.position);
+    shader.diffuse = refl.diffuse;
+    shader.specular = refl.specular;
+    shader.power = refl.power;
+    if (H == Shading::Phong && !lookup->pow.empty())
+    {
+      shader.powTable = lookup->pow.data();
+      shader.powSize = static_cast<int>(lookup->pow.size());
+    }
+  }
+  const bool region = vol->region.active;
+  const float* viewAlpha = tab->viewAlpha.data();
+  const float* scattering = tab->scattering.data();
+  const float* reflectance = tab->reflectance.data();
+  const float* litWeight = tab->litWeight.data();
+  const unsigned char* empty = tab->empty.data();
+  const float scale = static_cast<float>(tab->size - 1);
+  const glm::vec3 lightColor = light.color, ambient = light.ambient;
+  const float term = opt.termination;
+  const float du = static_cast<float>(view.du), dt = static_cast<float>(view.dt);
+
+  // Index point of (column i, depth sample k): origin + i colStep + k depthStep.
+  const glm::dvec3 origin = cp.base + view.tMin * view.depthStep;
+  const glm::vec2 colStep(view.colStep), depthStep(view.depthStep * view.dt);
+
+  s.rays.count = 0;
+  std::vector<detail::ViewRay<Acc>>& rays = ViewRays<Acc>(s);
+  rays.assign(static_cast<size_t>(cp.iHi - cp.iLo + 1), detail::ViewRay<Acc>());
+
+  // One sample: light returned towards the viewer (equations 3-7) is added
+  // to the view ray through what lies in front of it, then the view ray is
+  // attenuated (ABSORP_PATH2). Returns the density's table index, -1 if empty.
+  auto sample = [&](detail::ViewRay<Acc>& ray, float x, float y, float u, float t, float incident) {
+    if (region && !vol->region.Visible(x, y, plane.z))
+    {
+      return -1;
+    }
+    const float d = look.Density(x, y);
+    const int idx = static_cast<int>(d * scale + 0.5f);
+    if (empty[idx])
+    {
+      return -1; // empty space: nothing absorbed, scattered or reflected
+    }
+    const float* sc = scattering + 3 * idx;
+    const float* rf = reflectance + 3 * idx;
+    const float lit = I == Incident::Unshadowed ? incident : incident * litWeight[idx];
+    glm::vec3 e = lit * lightColor * glm::vec3(sc[0], sc[1], sc[2]) +
+      ambient * glm::vec3(rf[0], rf[1], rf[2]);
+    if (H != Shading::Off && incident > 0.0f)
+    {
+      e += lit * lightColor * shader.Phong(look.Gradient(x, y), u, t, rf, viewAlpha[idx]);
+    }
+    ray.r += ray.T * e.x;
+    ray.g += ray.T * e.y;
+    ray.b += ray.T * e.z;
+    ray.T *= Acc(1) - viewAlpha[idx];
+    return idx;
+  };
+  auto open = [term](Acc T) { return T > Acc(0) && T >= term; };
+
+  if (I != Incident::Rays)
+  {
+    // Light along the view or no shadows: every column is independent, so
+    // each view ray runs front to back on its own and stops when opaque.
+    const float* stepT = lookup->stepTransmittance.data();
+    for (int i = cp.iLo; i <= cp.iHi; ++i)
+    {
+      detail::ViewRay<Acc>& ray = rays[i - cp.iLo];
+      const glm::dvec3 c = origin + static_cast<double>(i) * view.colStep;
+      const glm::vec2 c0(c);
+      float lightT = 1.0f; // ABSORP_PATH1 of this column's light ray
+      for (int k = s.colFirst[i]; k <= s.colLast[i] && open(ray.T); ++k)
+      {
+        const float fk = static_cast<float>(k);
+        const int idx = sample(ray, c0.x + fk * depthStep.x, c0.y + fk * depthStep.y,
+          i * du, view.tMin + fk * dt, lightT);
+        if (I == Incident::AlongView && idx >= 0)
+        {
+          lightT *= stepT[idx];
+        }
+      }
+    }
+  }
+  else
+  {
+    // The paper's line-by-line pass: every view ray advances one sample,
+    // then every light ray is absorbed by the line it crosses (equation 2).
+    RayBundle& bundle = s.rays;
+    this->DepthRays(bundle, +1, cp.iLo, cp.iHi, VTK_SLIT_INF);
+    const float* extinction = tab->extinction.data();
+    const float tMin = static_cast<float>(view.tMin);
+    const glm::vec2 colPerU(view.colStep / view.du);
+    for (int k = 0; k < cp.nT; ++k)
+    {
+      const float fk = static_cast<float>(k);
+      const float t = tMin + fk * dt;
+      const glm::dvec3 line = origin + static_cast<double>(k) * view.dt * view.depthStep;
+      const glm::vec2 l0(line);
+      bool anyOpen = false;
+      for (int i = cp.iLo; i <= cp.iHi; ++i)
+      {
+        detail::ViewRay<Acc>& ray = rays[i - cp.iLo];
+        const bool isOpen = open(ray.T);
+        anyOpen = anyOpen || (isOpen && k <= s.colLast[i]); // a column past the volume is done
+        if (k < s.colFirst[i] || k > s.colLast[i] || !isOpen)
+        {
+          continue;
+        }
+        const float u = i * du;
+        sample(ray, l0.x + i * colStep.x, l0.y + i * colStep.y, u, t,
+          bundle.Light(static_cast<double>(t), static_cast<double>(u)));
+      }
+      if (!anyOpen)
+      {
+        break; // adaptive termination: every column of the plane is opaque
+      }
+      for (int r = 0; r < bundle.count; ++r)
+      {
+        if (bundle.T[r] <= 0.0f)
+        {
+          continue;
+        }
+        const float b = static_cast<float>(bundle.Position(r, t));
+        float x = l0.x + b * colPerU.x, y = l0.y + b * colPerU.y;
+        if (!(x >= -1e-4f && y >= -1e-4f && x <= look.xMax + 1e-4f && y <= look.yMax + 1e-4f) ||
+          (region && !vol->region.Visible(x, y, plane.z)))
+        {
+          continue; // outside the volume: nothing absorbs
+        }
+        const int idx = static_cast<int>(look.Density(x, y) * scale + 0.5f);
+        const float sigma = extinction[idx];
+        if (sigma > 0.0f)
+        {
+          bundle.T[r] *= detail::FastExp(-sigma * dt * bundle.pathPerStep[r]);
+        }
+      }
+    }
+  }
+
+  // ABSORP_PATH2's result: the colour and 1 - transmittance.
+  for (int i = cp.iLo; i <= cp.iHi; ++i)
+  {
+    const detail::ViewRay<Acc>& ray = rays[i - cp.iLo];
+    s.color[3 * i] = static_cast<float>(ray.r);
+    s.color[3 * i + 1] = static_cast<float>(ray.g);
+    s.color[3 * i + 2] = static_cast<float>(ray.b);
+    s.viewT[i] = static_cast<float>(ray.T);
+  }
+}
+
+/// Picks the specialisation of Composite for this scene's terms.
+template <Sampling S, Incident I>
+void Renderer::CompositeShaded(const detail::Plane& plane, const CompositePlane& cp, Scratch& s) const
+{
+  const bool pos = light.positional;
+  const bool dbl = opt.doubleAccumulation;
+  if (!opt.shade)
+  {
+    dbl ? this->Composite<S, I, Shading::Off, false, double>(plane, cp, s)
+        : this->Composite<S, I, Shading::Off, false, float>(plane, cp, s);
+  }
+  else if (refl.specular > 0.0f)
+  {
+    if (dbl)
+    {
+      pos ? this->Composite<S, I, Shading::Phong, true, double>(plane, cp, s)
+          : this->Composite<S, I, Shading::Phong, false, double>(plane, cp, s);
+    }
+    else
+    {
+      pos ? this->Composite<S, I, Shading::Phong, true, float>(plane, cp, s)
+          : this->Composite<S, I, Shading::Phong, false, float>(plane, cp, s);
+    }
+  }
+  else if (dbl)
+  {
+    pos ? this->Composite<S, I, Shading::Diffuse, true, double>(plane, cp, s)
+        : this->Composite<S, I, Shading::Diffuse, false, double>(plane, cp, s);
+  }
+  else
+  {
+    pos ? this->Composite<S, I, Shading::Diffuse, true, float>(plane, cp, s)
+        : this->Composite<S, I, Shading::Diffuse, false, float>(plane, cp, s);
+  }
+}
+
+template <Sampling S>
+void Renderer::CompositeLit(const detail::Plane& plane, const CompositePlane& cp, Scratch& s) const
+{
+  if (!opt.shadows)
+  {
+    this->CompositeShaded<S, Incident::Unshadowed>(plane, cp, s);
+  }
+  else if (this->LightAlongView())
+  {
+    this->CompositeShaded<S, Incident::AlongView>(plane, cp, s);
+  }
+  else
+  {
+    this->CompositeShaded<S, Incident::Rays>(plane, cp, s);
+  }
+}
+
+inline void Renderer::FrontToBack(const detail::Plane& plane, const CompositePlane& cp, Scratch& s) const
+{
+  if (vol->nearest)
+  {
+    this->CompositeLit<Sampling::Nearest>(plane, cp, s);
+  }
+  else if (plane.f == 0.0f || vol->dims[2] == 1)
+  {
+    this->CompositeLit<Sampling::OnSlice>(plane, cp, s);
+  }
+  else
+  {
+    this->CompositeLit<Sampling::Between>(plane, cp, s);
+  }
+}
+
+} // namespace slitlight
+
+#endif
