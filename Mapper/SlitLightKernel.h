@@ -204,6 +204,13 @@ struct Plane
   }
 };
 
+/// Transmittance of the light over a path of length ds through density idx.
+inline float LightTransmittance(const Tables& tab, int idx, float ds)
+{
+  const float sigma = tab.extinction[idx];
+  return sigma > 0.0f ? std::exp(-sigma * ds) : 1.0f;
+}
+
 /// What one sample holds for the light: its opacity for the view step, the
 /// light it scatters (f_s) and the weight of its Phong terms (f_a x colour).
 struct Sample
@@ -217,6 +224,19 @@ inline Sample FromTables(const Tables& tab, int idx)
   const float* s = &tab.scattering[3 * idx];
   const float* r = &tab.reflectance[3 * idx];
   return { tab.viewAlpha[idx], glm::vec3(s[0], s[1], s[2]), glm::vec3(r[0], r[1], r[2]) };
+}
+
+/// The same for a view step of length ds (a perspective ray's step is
+/// longer than SampleDistance by its slope): opacity-corrected for ds.
+inline Sample StepSample(const Tables& tab, int idx, double ds)
+{
+  const float alpha = 1.0f - LightTransmittance(tab, idx, static_cast<float>(ds));
+  const float* c = &tab.color[3 * idx];
+  const glm::vec3 colour(c[0], c[1], c[2]);
+  const glm::vec3 scattering = tab.explicitScattering
+    ? glm::vec3(tab.scatteringPerUnit[idx] * static_cast<float>(ds / tab.unitDistance))
+    : alpha * colour;
+  return { alpha, scattering, alpha * colour };
 }
 
 /// Light returned towards the viewer by one sample: isotropic scattering
@@ -288,13 +308,6 @@ inline bool Open(float transmittance, float threshold)
 inline double Hypot1(double a, double b)
 {
   return b != 0.0 ? std::sqrt(1.0 + (a / b) * (a / b)) : 1.0;
-}
-
-/// Transmittance of the light over a path of length ds through density idx.
-inline float LightTransmittance(const Tables& tab, int idx, float ds)
-{
-  const float sigma = tab.extinction[idx];
-  return sigma > 0.0f ? std::exp(-sigma * ds) : 1.0f;
 }
 
 } // namespace detail
@@ -396,7 +409,19 @@ private:
     std::fill(out, out + 4 * static_cast<size_t>(w), 0.0f);
     if (view.persp.enabled)
     {
-      opt.shade ? this->FanRow<true>(j, out, s) : this->FanRow<false>(j, out, s);
+      Fan fan;
+      if (!this->FanSetUp(j, fan, s))
+      {
+        return;
+      }
+      if (opt.blend != Blend::Composite)
+      {
+        this->FanProject(fan, out, s);
+      }
+      else
+      {
+        opt.shade ? this->FanRow<true>(fan, out, s) : this->FanRow<false>(fan, out, s);
+      }
       return;
     }
     detail::Plane plane;
@@ -785,9 +810,33 @@ public:
   bool FanSinglePass(const FanPlane& f) const;
 
 private:
-  /// A perspective row (SlitLightPerspective.h).
+  /// Perspective row j's plane with its samples (columns [iLo, iHi] have some).
+  struct Fan
+  {
+    FanPlane f;
+    int nT = 0;                  // depth samples, at t = f.tMin + k dt
+    glm::dvec3 eye, rIdx, tIdx;  // index coordinates of the eye, the right vector and T
+    int iLo = 0, iHi = -1;
+    glm::dvec3 At(double u, double t) const { return eye + u * rIdx + t * tIdx; }
+  };
+
+  /// Fills fan and s.colFirst / s.colLast for perspective row j; false when
+  /// the row misses the volume (SlitLightPerspective.h).
+  bool FanSetUp(int j, Fan& fan, Scratch& s) const;
+
+  /// The view step along column i's ray: dt x sqrt(1 + slope^2).
+  double FanStep(const FanPlane& f, int i) const
+  {
+    const double sl = f.slope0 + i * f.slopeStep;
+    return view.dt * std::sqrt(1.0 + sl * sl);
+  }
+
+  /// A perspective row, composite (SlitLightPerspective.h).
   template <bool Shade>
-  void FanRow(int j, float* out, Scratch& s) const;
+  void FanRow(const Fan& fan, float* out, Scratch& s) const;
+
+  /// A perspective row, projection blend modes (SlitLightProjection.h).
+  void FanProject(const Fan& fan, float* out, Scratch& s) const;
 
   /// The density at index point p (-1 outside), for tilted planes.
   float DensityAt(const glm::dvec3& p) const

@@ -92,39 +92,37 @@ inline bool Renderer::FanSinglePass(const FanPlane& f) const
   return ahead > 0.0 && ahead >= side;
 }
 
-/// A perspective row: section 3.3's front-to-back pass over a plane
-/// through the eye. The samples of column i at depth t lie on its ray,
-/// u = (slope0 + i slopeStep) t; the light rays are followed as in a
-/// parallel plane, in the plane's own (u, t) frame.
-template <bool Shade>
-void Renderer::FanRow(int j, float* out, Scratch& s) const
+/// The samples of perspective row j: for every column, the depth samples
+/// [colFirst, colLast] of its ray inside the volume and in front of opaque
+/// geometry; false when no column has any.
+inline bool Renderer::FanSetUp(int j, Fan& fan, Scratch& s) const
 {
   const View::Perspective& P = view.persp;
-  const FanPlane f = this->FanPlaneOf(j);
+  fan.f = this->FanPlaneOf(j);
+  const FanPlane& f = fan.f;
   const int w = view.width;
   if (!(f.tMax > f.tMin))
   {
-    return;
+    return false;
   }
   const double dt = view.dt;
-  const int nT = std::max(1, static_cast<int>(std::ceil((f.tMax - f.tMin) / dt)) + 1);
-  const glm::dvec3 eye = P.worldToIndex * P.eyeW + P.worldToIndexOffset;
-  const glm::dvec3 rIdx = P.worldToIndex * P.rightW, tIdx = P.worldToIndex * f.T;
-  auto at = [&](double u, double t) { return eye + u * rIdx + t * tIdx; };
-  glm::dmat3 basisT; // rows: right, T, N
-  basisT[0] = glm::dvec3(P.rightW.x, f.T.x, f.N.x);
-  basisT[1] = glm::dvec3(P.rightW.y, f.T.y, f.N.y);
-  basisT[2] = glm::dvec3(P.rightW.z, f.T.z, f.N.z);
-  const glm::dmat3 gradientToPlane = basisT * P.gradientToWorld;
+  fan.nT = std::max(1, static_cast<int>(std::ceil((f.tMax - f.tMin) / dt)) + 1);
+  fan.eye = P.worldToIndex * P.eyeW + P.worldToIndexOffset;
+  fan.rIdx = P.worldToIndex * P.rightW;
+  fan.tIdx = P.worldToIndex * f.T;
+  const glm::dvec3& eye = fan.eye;
 
   // Samples of each column inside the volume, by a slab test in 3D.
   s.colFirst.assign(w, 1);
   s.colLast.assign(w, 0);
-  int iLo = w, iHi = -1;
+  int& iLo = fan.iLo;
+  int& iHi = fan.iHi;
+  iLo = w;
+  iHi = -1;
   for (int i = 0; i < w; ++i)
   {
     const double sl = f.slope0 + i * f.slopeStep;
-    const glm::dvec3 dir = tIdx + sl * rIdx;
+    const glm::dvec3 dir = fan.tIdx + sl * fan.rIdx;
     double lo = f.tMin, hi = f.tMax;
     for (int a = 0; a < 3; ++a)
     {
@@ -150,7 +148,7 @@ void Renderer::FanRow(int j, float* out, Scratch& s) const
     if (lo <= hi)
     {
       s.colFirst[i] = std::max(0, static_cast<int>(std::ceil((lo - f.tMin) / dt - 1e-9)));
-      s.colLast[i] = std::min(nT - 1, static_cast<int>(std::floor((hi - f.tMin) / dt + 1e-9)));
+      s.colLast[i] = std::min(fan.nT - 1, static_cast<int>(std::floor((hi - f.tMin) / dt + 1e-9)));
       if (s.colFirst[i] <= s.colLast[i])
       {
         iLo = std::min(iLo, i);
@@ -173,10 +171,26 @@ void Renderer::FanRow(int j, float* out, Scratch& s) const
       s.colLast[i] = std::min(s.colLast[i], last);
     }
   }
-  if (iLo > iHi)
-  {
-    return;
-  }
+  return iLo <= iHi;
+}
+
+/// A perspective row: section 3.3's front-to-back pass over a plane
+/// through the eye. The samples of column i at depth t lie on its ray,
+/// u = (slope0 + i slopeStep) t; the light rays are followed as in a
+/// parallel plane, in the plane's own (u, t) frame.
+template <bool Shade>
+void Renderer::FanRow(const Fan& fan, float* out, Scratch& s) const
+{
+  const View::Perspective& P = view.persp;
+  const FanPlane& f = fan.f;
+  const int w = view.width, nT = fan.nT, iLo = fan.iLo, iHi = fan.iHi;
+  const double dt = view.dt;
+  const glm::dvec3 &eye = fan.eye, &rIdx = fan.rIdx, &tIdx = fan.tIdx;
+  glm::dmat3 basisT; // rows: right, T, N
+  basisT[0] = glm::dvec3(P.rightW.x, f.T.x, f.N.x);
+  basisT[1] = glm::dvec3(P.rightW.y, f.T.y, f.N.y);
+  basisT[2] = glm::dvec3(P.rightW.z, f.T.z, f.N.z);
+  const glm::dmat3 gradientToPlane = basisT * P.gradientToWorld;
   s.viewT.assign(w, 1.0f);
   s.color.assign(3 * static_cast<size_t>(w), 0.0f);
 
@@ -249,7 +263,6 @@ void Renderer::FanRow(int j, float* out, Scratch& s) const
 
   detail::Plane plane;
   const float term = opt.termination;
-  const double unit = tab->unitDistance;
   for (int k = 0; k < nT; ++k)
   {
     const double t = f.tMin + k * dt;
@@ -264,7 +277,7 @@ void Renderer::FanRow(int j, float* out, Scratch& s) const
       }
       const double sl = f.slope0 + i * f.slopeStep;
       const double u = sl * t;
-      const glm::dvec3 p = at(u, t);
+      const glm::dvec3 p = fan.At(u, t);
       if (!this->PlaneAt(p.z, plane))
       {
         continue;
@@ -280,19 +293,8 @@ void Renderer::FanRow(int j, float* out, Scratch& s) const
         continue;
       }
       // The step along this column's ray is longer than dt by its slope.
-      const double ds = dt * std::sqrt(1.0 + sl * sl);
-      const float alpha = 1.0f - detail::LightTransmittance(*tab, idx, static_cast<float>(ds));
-      const float* c = &tab->color[3 * idx];
-      const glm::vec3 colour(c[0], c[1], c[2]);
-      detail::Sample smp{ alpha, glm::vec3(0.0f), alpha * colour };
-      if (tab->explicitScattering)
-      {
-        smp.scattering = glm::vec3(tab->scatteringPerUnit[idx] * static_cast<float>(ds / unit));
-      }
-      else
-      {
-        smp.scattering = alpha * colour;
-      }
+      const detail::Sample smp = detail::StepSample(*tab, idx, this->FanStep(f, i));
+      const float alpha = smp.alpha;
       const float incident = lightAt(k, u, t);
       auto gradient = [&]() {
         return glm::vec3(gradientToPlane * glm::dvec3(plane.Gradient(p.x, p.y)));
@@ -316,7 +318,7 @@ void Renderer::FanRow(int j, float* out, Scratch& s) const
         {
           continue;
         }
-        const glm::dvec3 p = at(rays.Position(r, t), t);
+        const glm::dvec3 p = fan.At(rays.Position(r, t), t);
         if (this->PlaneAt(p.z, plane))
         {
           this->AbsorbRay(rays, r, plane.Density(p.x, p.y), dt);

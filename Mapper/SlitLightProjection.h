@@ -2,72 +2,121 @@
 // same traversal: the maximum, minimum or average density along each view
 // ray mapped through the transfer functions (unlit), or the additive sum of
 // opacity x colour without absorption. The paper's lighting applies to
-// composite only. Included at the end of SlitLightKernel.h.
+// composite only. Parallel rows sample their columns, perspective rows each
+// column's own ray from the eye. Included at the end of SlitLightKernel.h.
 #ifndef SlitLightProjection_h
 #define SlitLightProjection_h
 
 namespace slitlight
 {
-
-inline void Renderer::Project(const detail::Plane& plane, const glm::dvec3& base, int iLo,
-  int iHi, float* out, Scratch& s) const
+namespace detail
 {
-  for (int i = iLo; i <= iHi; ++i)
+/// What one view ray has seen so far, for a projection blend mode.
+struct Projection
+{
+  Blend blend;
+  double acc;            // the maximum, minimum or sum of the densities
+  glm::dvec3 sum{ 0.0 }; // additive: the summed emission
+  double alphaSum = 0.0; // additive: the summed opacity
+  int n = 0;             // samples inside the volume
+
+  explicit Projection(Blend b)
+    : blend(b)
+    , acc(b == Blend::Minimum ? 2.0 : b == Blend::Maximum ? -1.0 : 0.0)
   {
-    double acc = opt.blend == Blend::Minimum ? 2.0 : opt.blend == Blend::Maximum ? -1.0 : 0.0;
-    glm::dvec3 sum(0.0);
-    double alphaSum = 0.0;
-    int n = 0;
-    for (int k = s.colFirst[i]; k <= s.colLast[i]; ++k)
+  }
+
+  /// A sample of density d (< 0: outside, not counted); step(idx) gives the
+  /// Sample of the ray's step, used by the additive sum only.
+  template <typename StepFn>
+  void Add(const Tables& tab, float d, StepFn step)
+  {
+    if (d < 0.0f)
     {
-      const glm::dvec3 p = this->At(base, i * view.du, view.tMin + k * view.dt);
-      const float d = plane.Density(p.x, p.y);
-      if (d < 0.0f)
+      return;
+    }
+    ++n;
+    switch (blend)
+    {
+      case Blend::Maximum:
+        acc = std::max(acc, static_cast<double>(d));
+        break;
+      case Blend::Minimum:
+        acc = std::min(acc, static_cast<double>(d));
+        break;
+      case Blend::Average:
+        acc += d;
+        break;
+      default:
       {
-        continue;
-      }
-      ++n;
-      switch (opt.blend)
-      {
-        case Blend::Maximum:
-          acc = std::max(acc, static_cast<double>(d));
-          break;
-        case Blend::Minimum:
-          acc = std::min(acc, static_cast<double>(d));
-          break;
-        case Blend::Average:
-          acc += d;
-          break;
-        default:
-        {
-          const int idx = tab->Index(d);
-          sum += glm::dvec3(tab->scattering[3 * idx], tab->scattering[3 * idx + 1],
-            tab->scattering[3 * idx + 2]);
-          alphaSum += tab->viewAlpha[idx];
-        }
+        const Sample smp = step(tab.Index(d));
+        sum += glm::dvec3(smp.scattering);
+        alphaSum += smp.alpha;
       }
     }
-    float* px = out + 4 * static_cast<size_t>(i);
+  }
+
+  /// The pixel (rgba); left as it is when the ray saw no sample.
+  void Write(const Tables& tab, float* px) const
+  {
     if (n == 0)
     {
-      continue;
+      return;
     }
-    if (opt.blend == Blend::Additive)
+    if (blend == Blend::Additive)
     {
       px[0] = static_cast<float>(sum.x);
       px[1] = static_cast<float>(sum.y);
       px[2] = static_cast<float>(sum.z);
       px[3] = static_cast<float>(std::min(alphaSum, 1.0));
-      continue;
+      return;
     }
-    const double d = opt.blend == Blend::Average ? acc / n : acc;
-    const int idx = tab->Index(static_cast<float>(d));
-    const float a = tab->opacity[idx];
+    const double d = blend == Blend::Average ? acc / n : acc;
+    const int idx = tab.Index(static_cast<float>(d));
+    const float a = tab.opacity[idx];
     for (int c = 0; c < 3; ++c)
     {
-      px[c] = a * tab->color[3 * idx + c]; // unlit, as VTK's projections
+      px[c] = a * tab.color[3 * idx + c]; // unlit, as VTK's projections
     }
     px[3] = a;
+  }
+};
+} // namespace detail
+
+inline void Renderer::Project(const detail::Plane& plane, const glm::dvec3& base, int iLo,
+  int iHi, float* out, Scratch& s) const
+{
+  auto step = [&](int idx) { return detail::FromTables(*tab, idx); };
+  for (int i = iLo; i <= iHi; ++i)
+  {
+    detail::Projection ray(opt.blend);
+    for (int k = s.colFirst[i]; k <= s.colLast[i]; ++k)
+    {
+      const glm::dvec3 p = this->At(base, i * view.du, view.tMin + k * view.dt);
+      ray.Add(*tab, plane.Density(p.x, p.y), step);
+    }
+    ray.Write(*tab, out + 4 * static_cast<size_t>(i));
+  }
+}
+
+/// Exact perspective: column i's samples lie on its own ray from the eye,
+/// each step longer than dt by the ray's slope (which the additive sum's
+/// opacity correction takes; the statistics of densities do not need it).
+inline void Renderer::FanProject(const Fan& fan, float* out, Scratch& s) const
+{
+  const FanPlane& f = fan.f;
+  for (int i = fan.iLo; i <= fan.iHi; ++i)
+  {
+    const double sl = f.slope0 + i * f.slopeStep;
+    const double ds = this->FanStep(f, i);
+    auto step = [&](int idx) { return detail::StepSample(*tab, idx, ds); };
+    detail::Projection ray(opt.blend);
+    for (int k = s.colFirst[i]; k <= s.colLast[i]; ++k)
+    {
+      const double t = f.tMin + k * view.dt;
+      ray.Add(*tab, this->DensityAt(fan.At(sl * t, t)), step);
+    }
+    ray.Write(*tab, out + 4 * static_cast<size_t>(i));
   }
 }
 

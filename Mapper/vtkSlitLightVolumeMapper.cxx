@@ -227,11 +227,10 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
     impl.reslicedFrom = 0;
   }
 
-  // The camera. A perspective camera is rendered exactly (each row's rays
-  // fan out from the eye, SlitLightPerspective.h); `parallel` is the
-  // parallel view of the same height at the focal point, which decides the
-  // slice planes' orientation and stands in for perspective where that is
-  // not yet exact (projection blend modes).
+  // The camera. A perspective camera is rendered exactly, in every blend
+  // mode (each row's rays fan out from the eye, SlitLightPerspective.h);
+  // `parallel` is the parallel view of the same height at the focal point,
+  // which decides the slice planes' orientation.
   vtkCamera* cam = ren->GetActiveCamera();
   vtkNew<vtkCamera> parallel;
   parallel->DeepCopy(cam);
@@ -362,19 +361,12 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
   view.width = cw;
   view.height = ch;
   view.dt = step;
-  bool perspective = false;
-  if (!cam->GetParallelProjection())
+  const bool perspective = !cam->GetParallelProjection();
+  if (perspective)
   {
     kernel.view = view;
     slitlight::SetUpPerspective(cam, static_cast<double>(cw) / ch, impl.source.indexToWorld,
       impl.source.dims, light, kernel.view.persp);
-    perspective = blend == slitlight::Blend::Composite;
-    if (!perspective && !this->WarnedPerspective)
-    {
-      vtkWarningMacro("Blend modes other than composite are not yet rendered in exact "
-                      "perspective: the equivalent parallel view is rendered.");
-      this->WarnedPerspective = true;
-    }
   }
   slitlight::Prepared* volume = &impl.source;
   this->LastRenderWasDirect = perspective ||
@@ -434,7 +426,7 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
   kernel.view = view;
   kernel.view.persp = persp;
   kernel.view.persp.enabled = perspective;
-  if (depth && (cam->GetParallelProjection() || perspective))
+  if (depth)
   {
     // The depth at each computed pixel's centre.
     impl.depth.resize(static_cast<size_t>(cw) * ch);

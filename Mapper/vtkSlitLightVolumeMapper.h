@@ -175,10 +175,9 @@ public:
    * does: in Render(), view rays stop at the surfaces already in the depth
    * buffer, so geometry in front hides the volume and the volume hides
    * geometry behind it. Light rays are not blocked by polygons (no shadows
-   * of geometry on the volume). With a perspective camera where the light
-   * falls back to the parallel view (see docs/model.md) the volume is drawn
-   * without intermixing. RenderToImage() has no depth buffer and renders
-   * the volume alone.
+   * of geometry on the volume), in parallel and perspective and in every
+   * blend mode. RenderToImage() has no depth buffer and renders the volume
+   * alone.
    */
   vtkSetClampMacro(IntermixIntersectingGeometry, vtkTypeBool, 0, 1);
   vtkGetMacro(IntermixIntersectingGeometry, vtkTypeBool);
@@ -236,7 +235,6 @@ protected:
   bool LastRenderWasDirect = true;
   double LastRenderTime = 0.0;
   bool LastRenderAborted = false;
-  bool WarnedPerspective = false;
   bool WarnedDirectionalOffPlane = false;
   bool WarnedLights = false;
   bool WarnedGradientOpacity = false;

@@ -1,5 +1,5 @@
 """Exact perspective: each row's rays fan out from the eye; the image lines up
-with what VTK draws for the same camera."""
+with what VTK draws for the same camera, in every blend mode."""
 import math
 import os
 
@@ -46,11 +46,28 @@ def projected(ren, point, width, height):
     return (p[0] / p[3] + 1.0) * width / 2.0, (p[1] / p[3] + 1.0) * height / 2.0
 
 
+def pixel_rays(ren, width, height):
+    """Unit directions (height, width, 3) of the rays from the eye through the
+    pixel centres, by unprojecting them through VTK's camera."""
+    from vtkmodules.vtkCommonMath import vtkMatrix4x4
+
+    inv = vtkMatrix4x4()
+    vtkMatrix4x4.Invert(ren.GetActiveCamera().GetCompositeProjectionTransformMatrix(width / height, -1.0, 1.0), inv)
+    m = np.array([[inv.GetElement(r, c) for c in range(4)] for r in range(4)])
+    jj, ii = np.indices((height, width))
+    ndc = np.stack([(2 * ii + 1) / width - 1, (2 * jj + 1) / height - 1, np.zeros_like(ii, float), np.ones_like(ii, float)], -1)
+    p = ndc @ m.T
+    d = p[..., :3] / p[..., 3:] - np.array(ren.GetActiveCamera().GetPosition())
+    return d / np.linalg.norm(d, axis=-1, keepdims=True)
+
+
+@pytest.mark.parametrize("blend", ["Composite", "MaximumIntensity", "Additive"])
 @pytest.mark.parametrize(
     "azimuth, elevation, roll, angle", [(0, 0, 0, 30), (37, 0, 0, 40), (20, 30, 0, 30), (50, -20, 25, 50)]
 )
-def test_a_voxel_appears_where_the_perspective_camera_projects_it(azimuth, elevation, roll, angle):
+def test_a_voxel_appears_where_the_perspective_camera_projects_it(azimuth, elevation, roll, angle, blend):
     ren, vol, m = voxel_scene()
+    getattr(m, f"SetBlendModeTo{blend}")()
     cam = perspective_camera(ren, (10.0, 10.0, 10.0), (10.0, -30.0, 10.0), angle)
     cam.Azimuth(azimuth)
     cam.Elevation(elevation)
@@ -130,10 +147,22 @@ def test_a_side_light_casts_its_shadow_where_the_geometry_puts_it_in_perspective
 
 @pytest.mark.skipif(not os.environ.get("DISPLAY"), reason="needs an X display (run under xvfb-run)")
 @pytest.mark.parametrize(
-    "parallel, azimuth, elevation, roll",
-    [(True, 0, 0, 0), (True, 35, 25, 15), (False, 0, 0, 0), (False, 40, 0, 0), (False, 25, 30, 20)],
+    "parallel, azimuth, elevation, roll, blend, distance",
+    [
+        (True, 0, 0, 0, "Composite", 60.0),
+        (True, 35, 25, 15, "Composite", 60.0),
+        (False, 0, 0, 0, "Composite", 60.0),
+        (False, 40, 0, 0, "Composite", 60.0),
+        (False, 25, 30, 20, "Composite", 60.0),
+        # A MIP's silhouette is the composite's: where the ray's maximum reaches the threshold.
+        (True, 35, 25, 15, "MaximumIntensity", 60.0),
+        (False, 40, 0, 0, "MaximumIntensity", 60.0),
+        (False, 25, 30, 20, "MaximumIntensity", 32.0),  # close: strongly foreshortened
+    ],
 )
-def test_volume_ball_and_sphere_actor_silhouettes_agree_within_a_pixel(parallel, azimuth, elevation, roll):
+def test_volume_ball_and_sphere_actor_silhouettes_agree_within_a_pixel(
+    parallel, azimuth, elevation, roll, blend, distance
+):
     from vtkmodules.vtkFiltersSources import vtkSphereSource
     from vtkmodules.vtkRenderingCore import vtkActor, vtkPolyDataMapper
 
@@ -146,6 +175,7 @@ def test_volume_ball_and_sphere_actor_silhouettes_agree_within_a_pixel(parallel,
     vol, m = scenes.volume_actor(vol_img, step_property(threshold=0.5, opacity=1.0))
     m.SetSampleDistance(0.25)
     m.SetTerminationThreshold(0.0)
+    getattr(m, f"SetBlendModeTo{blend}")()
     ren.AddVolume(vol)
     sphere = vtkSphereSource()
     sphere.SetCenter(*centre)
@@ -163,7 +193,7 @@ def test_volume_ball_and_sphere_actor_silhouettes_agree_within_a_pixel(parallel,
     # The ball off the axis, where perspective stretches it.
     focal = (centre[0] + 9.0, centre[1], centre[2] - 6.0)
     cam.SetFocalPoint(*focal)
-    cam.SetPosition(focal[0], focal[1] - 60.0, focal[2])
+    cam.SetPosition(focal[0], focal[1] - distance, focal[2])
     cam.SetViewUp(0.0, 0.0, 1.0)
     cam.SetViewAngle(50.0)
     cam.SetParallelProjection(1 if parallel else 0)
@@ -188,3 +218,61 @@ def test_volume_ball_and_sphere_actor_silhouettes_agree_within_a_pixel(parallel,
     assert actor_mask.sum() > 500 and vol_mask.sum() > 500
     assert not (vol_mask & ~dilate(actor_mask)).any()
     assert not (actor_mask & ~dilate(vol_mask)).any()
+
+
+def slab_scene(prop, blend, width=64, height=48):
+    """A slab x, z in [0, 60], y in [0, 10] whose density rises along x and z
+    (0.2 + 0.3 x / 60 + 0.3 z / 60), seen along +y from 30 units in front with a
+    50-degree view angle: every pixel's ray crosses both faces y = 0 and y = 10."""
+    z, y, x = np.meshgrid(np.arange(61.0), np.arange(11.0), np.arange(61.0), indexing="ij")
+    ren, win = scenes.make_renderer(width, height)
+    vol, m = scenes.volume_actor(volume_from_array((0.2 + 0.3 * x / 60 + 0.3 * z / 60).astype(np.float32)), prop)
+    m.SetDensityWindow(0.0, 1.0)
+    m.SetSampleDistance(0.05)
+    m.SetTerminationThreshold(0.0)
+    getattr(m, f"SetBlendModeTo{blend}")()
+    ren.AddVolume(vol)
+    _keep.append((ren, win, vol, m))
+    perspective_camera(ren, (30.0, 0.0, 30.0), (30.0, -30.0, 30.0), 50.0)
+    eye = np.array([30.0, -30.0, 30.0])
+    r = pixel_rays(ren, width, height)
+    p0 = eye + (30.0 / r[..., 1])[..., None] * r  # where each ray enters (y = 0) and leaves (y = 10)
+    p1 = eye + (40.0 / r[..., 1])[..., None] * r
+    assert p1[..., [0, 2]].min() > 0.0 and p1[..., [0, 2]].max() < 60.0
+    warnings = []
+    m.AddObserver(vtkCommand.WarningEvent, lambda o, e: warnings.append(e))
+    img = scenes.image_to_numpy(m.RenderToImage(ren, vol))
+    assert not warnings  # rendered in perspective, not the parallel fallback
+    return img, p0, p1
+
+
+@pytest.mark.parametrize("mode", ["Maximum", "Minimum", "Average"])
+def test_projections_in_perspective_take_each_rays_own_densities(mode):
+    # Opacity 0.5 d, red d: alpha = 0.5 x the ray's statistic. Along a ray
+    # the density is linear: its maximum and minimum lie at the faces, its
+    # mean at the midpoint. The parallel view at the focal plane (y = 0) is
+    # off by up to 0.013 (mean) and 0.027 (maximum, minimum) in alpha.
+    from test_dropin import linear_property
+
+    img, p0, p1 = slab_scene(linear_property(), f"{mode}Intensity")
+
+    def density(p):
+        return 0.2 + 0.3 * p[..., 0] / 60 + 0.3 * p[..., 2] / 60
+
+    d0, d1 = density(p0), density(p1)
+    stat = {"Maximum": np.maximum(d0, d1), "Minimum": np.minimum(d0, d1), "Average": (d0 + d1) / 2}[mode]
+    np.testing.assert_allclose(img[..., 3], 0.5 * stat, atol=1e-3)
+    np.testing.assert_allclose(img[..., 0], 0.5 * stat * stat, atol=1e-3)
+
+
+def test_additive_in_perspective_grows_with_each_rays_path_length():
+    # A constant opacity 0.01 per unit: the additive sum is the ray's path
+    # length through the slab times -ln(0.99), and the path is 10 / cos of the
+    # ray's angle to the view direction: 26 % more at the corners than at the
+    # centre, where a parallel view would be the same everywhere. (About 200
+    # samples a ray: one more or less is 0.5 %.)
+    img, p0, p1 = slab_scene(step_property(threshold=0.1, opacity=0.01), "Additive")
+    path = np.linalg.norm(p1 - p0, axis=-1)
+    assert path.max() / path.min() > 1.25
+    np.testing.assert_allclose(img[..., 3], -math.log(0.99) * path, rtol=1e-2)
+    np.testing.assert_allclose(img[..., 0], img[..., 3], rtol=1e-5)  # white: the sum of opacity x colour

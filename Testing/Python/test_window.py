@@ -114,16 +114,28 @@ def test_unshaded_unshadowed_image_matches_the_fixed_point_mapper(azimuth):
         assert np.sqrt(np.mean((wrong - theirs)[inner].astype(float) ** 2)) > 2.0
 
 
-@pytest.mark.parametrize("azimuth, parallel", [(0.0, True), (180.0, True), (0.0, False), (180.0, False)])
-def test_opaque_plane_through_the_volume_is_intermixed(azimuth, parallel):
+@pytest.mark.parametrize(
+    "azimuth, parallel, blend",
+    [
+        (0.0, True, "Composite"),
+        (180.0, True, "Composite"),
+        (0.0, False, "Composite"),
+        (180.0, False, "Composite"),
+        (0.0, False, "Additive"),
+        (180.0, False, "Additive"),
+    ],
+)
+def test_opaque_plane_through_the_volume_is_intermixed(azimuth, parallel, blend):
     # A semi-transparent cube cut by an opaque polygon at y = 11.5, seen from
     # the front and from the back. Where the polygon is, the window must show
     # the near half of the volume composited over the polygon; elsewhere the
-    # whole volume.
+    # whole volume. (Additive: the whole cube sums past opacity 1, its near
+    # half does not.)
     from slhelpers import Scene, flat_plate, step_property, volume_from_array
 
     s = Scene(volume_from_array(np.ones((24, 24, 24), np.float32)), step_property(threshold=0.5, opacity=0.05), 64, 64)
     s.mapper.SetDensityWindow(0.0, 1.0)
+    getattr(s.mapper, f"SetBlendModeTo{blend}")()
     if not parallel:
         s.cam.ParallelProjectionOff()
         s.cam.SetViewAngle(60.0)
