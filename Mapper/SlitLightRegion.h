@@ -15,9 +15,12 @@ struct Region
   // Rendered index -> source index (the input's), identity unless resliced.
   glm::dmat3 toSource{ 1.0 };
   glm::dvec3 toSourceOffset{ 0.0 };
-  // Cropping: two planes per source index axis, and the 27 region flags
-  // (bit x + 3 y + 9 z, each 0 below the first plane, 1 between, 2 above).
+  // Cropping: two planes per axis of the data's physical coordinates, and
+  // the 27 region flags (bit x + 3 y + 9 z, each 0 below the first plane,
+  // 1 between, 2 above).
   bool cropping = false;
+  glm::dmat3 toPhysical{ 1.0 }; // source index -> physical
+  glm::dvec3 toPhysicalOffset{ 0.0 };
   double planes[6] = { 0, 0, 0, 0, 0, 0 };
   int flags = 0;
   // Clipping planes in source index space: visible where dot(n, q) + d >= 0.
@@ -29,10 +32,11 @@ struct Region
     const glm::dvec3 q = toSource * glm::dvec3(x, y, z) + toSourceOffset;
     if (cropping)
     {
+      const glm::dvec3 p = toPhysical * q + toPhysicalOffset;
       int region = 0, scale = 1;
       for (int a = 0; a < 3; ++a, scale *= 3)
       {
-        region += scale * (q[a] < planes[2 * a] ? 0 : q[a] <= planes[2 * a + 1] ? 1 : 2);
+        region += scale * (p[a] < planes[2 * a] ? 0 : p[a] <= planes[2 * a + 1] ? 1 : 2);
       }
       if (!((flags >> region) & 1))
       {

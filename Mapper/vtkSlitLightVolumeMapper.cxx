@@ -241,9 +241,9 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
       cam->GetDistance() * std::tan(vtkMath::RadiansFromDegrees(cam->GetViewAngle()) / 2.0));
   }
 
-  // Index -> world: the volume's matrix times the image's index -> physical.
-  vtkNew<vtkMatrix4x4> indexToWorld;
-  vtkMatrix4x4::Multiply4x4(vol->GetMatrix(), input->GetIndexToPhysicalMatrix(), indexToWorld);
+  // Sample index -> physical: the image's origin, spacing and direction.
+  vtkNew<vtkMatrix4x4> sampleToPhysical;
+  sampleToPhysical->DeepCopy(input->GetIndexToPhysicalMatrix());
   if (cells)
   {
     // Cell scalars are samples at the cell centres: half a voxel in.
@@ -252,8 +252,11 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
     {
       half->SetElement(a, 3, dims[a] > 1 ? 0.5 : 0.0);
     }
-    vtkMatrix4x4::Multiply4x4(indexToWorld, half, indexToWorld);
+    vtkMatrix4x4::Multiply4x4(sampleToPhysical, half, sampleToPhysical);
   }
+  // Index -> world: the volume's matrix times that.
+  vtkNew<vtkMatrix4x4> indexToWorld;
+  vtkMatrix4x4::Multiply4x4(vol->GetMatrix(), sampleToPhysical, indexToWorld);
   std::copy(&indexToWorld->Element[0][0], &indexToWorld->Element[0][0] + 16, impl.source.indexToWorld);
 
   double minSpacing = VTK_DOUBLE_MAX;
@@ -411,7 +414,7 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
     property, this->ScatteringFunction, window[0], window[1], this->LookupTableSize, step, impl.tables);
 
   slitlight::Volume kv;
-  if (!this->SetUpRegion(input, volume->toSource, kv.region))
+  if (!this->SetUpRegion(&sampleToPhysical->Element[0][0], volume->toSource, kv.region))
   {
     return nullptr;
   }
@@ -552,7 +555,7 @@ vtkDataArray* vtkSlitLightVolumeMapper::SelectScalars(vtkImageData* input,
 }
 
 bool vtkSlitLightVolumeMapper::SetUpRegion(
-  vtkImageData* input, const double toSource[16], slitlight::Region& region)
+  const double sampleToPhysical[16], const double toSource[16], slitlight::Region& region)
 {
   vtkPlaneCollection* planes = this->ClippingPlanes;
   const int clipCount = planes ? planes->GetNumberOfItems() : 0;
@@ -563,26 +566,29 @@ bool vtkSlitLightVolumeMapper::SetUpRegion(
   }
   region = slitlight::Region();
   region.active = this->Cropping || clipCount > 0;
-  for (int r = 0; r < 3; ++r)
-  {
-    for (int c = 0; c < 3; ++c)
+  auto affine = [](const double m[16], glm::dmat3& linear, glm::dvec3& offset) {
+    for (int r = 0; r < 3; ++r)
     {
-      region.toSource[c][r] = toSource[4 * r + c];
+      for (int c = 0; c < 3; ++c)
+      {
+        linear[c][r] = m[4 * r + c];
+      }
+      offset[r] = m[4 * r + 3];
     }
-    region.toSourceOffset[r] = toSource[4 * r + 3];
-  }
-  double origin[3], spacing[3];
-  input->GetOrigin(origin);
-  input->GetSpacing(spacing);
+  };
+  affine(toSource, region.toSource, region.toSourceOffset);
   if (this->Cropping)
   {
-    // Cropping planes are in the data's coordinates, as for VTK's mappers.
+    // Cropping planes are x, y, z = const in the data's physical
+    // coordinates (origin, spacing and direction, before the volume's
+    // matrix), as VTK 9.1's vtkVolumeMapper converts them for
+    // vtkFixedPointVolumeRayCastMapper (docs/features.md).
     region.cropping = true;
     region.flags = this->CroppingRegionFlags;
+    affine(sampleToPhysical, region.toPhysical, region.toPhysicalOffset);
     for (int a = 0; a < 3; ++a)
     {
-      double lo = (this->CroppingRegionPlanes[2 * a] - origin[a]) / spacing[a];
-      double hi = (this->CroppingRegionPlanes[2 * a + 1] - origin[a]) / spacing[a];
+      const double lo = this->CroppingRegionPlanes[2 * a], hi = this->CroppingRegionPlanes[2 * a + 1];
       region.planes[2 * a] = std::min(lo, hi);
       region.planes[2 * a + 1] = std::max(lo, hi);
     }

@@ -248,8 +248,11 @@ protected:
   vtkDataArray* SelectScalars(vtkImageData* input, vtkVolumeProperty* property, int& component,
     int sampleDims[3], bool& cells);
 
-  /// Cropping and clipping planes in the rendered volume's index space.
-  bool SetUpRegion(vtkImageData* input, const double toSource[16], slitlight::Region& region);
+  /// Cropping and clipping planes for the rendered volume; sampleToPhysical
+  /// maps the input's sample index to its physical coordinates, toSource
+  /// the rendered index to the input's (row-major 4x4s).
+  bool SetUpRegion(
+    const double sampleToPhysical[16], const double toSource[16], slitlight::Region& region);
 
   vtkImageData* Image = nullptr;
   vtkRayCastImageDisplayHelper* DisplayHelper = nullptr;

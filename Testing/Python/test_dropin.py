@@ -1,5 +1,7 @@
 """What a VTK user relies on when swapping this mapper in: events, aborts,
 blend modes."""
+import os
+
 import numpy as np
 import pytest
 from vtkmodules.vtkCommonCore import vtkCommand
@@ -336,3 +338,73 @@ def test_settings_not_used_yet_are_named_once():
     s.render()
     s.render()
     assert len(warnings) == 2  # the second light, the gradient opacity: once each
+
+
+ROT90Z = (0.0, -1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0)  # index x -> physical +y, index y -> physical -x
+
+
+def directed_cube(direction, dims=(16, 24, 20), origin=(0.0, 0.0, 0.0)):
+    img = volume_from_array(np.ones(dims[::-1], np.float32), origin=origin)
+    img.SetDirectionMatrix(*direction)
+    return img
+
+
+def test_cropping_planes_are_in_physical_coordinates_with_a_direction_matrix():
+    # A direction matrix turning the data 90 degrees about z, cropped to a box
+    # in physical coordinates, is the image of the same data turned by the
+    # vtkVolume and cropped to that box in the data's (unturned) coordinates.
+    centre = (-11.5, 7.5, 9.5)  # the physical bounds' centre: x -23..0, y 0..15, z 0..19
+    prop = step_property(threshold=0.5, opacity=0.3)
+    directed = Scene(directed_cube(ROT90Z), prop, 48, 40, centre=centre)
+    directed.mapper.CroppingOn()
+    # (Planes off the voxels and pixel centres, which lie on whole numbers.)
+    directed.mapper.SetCroppingRegionPlanes(-15.25, -5.75, 4.25, 9.75, 5.25, 13.75)
+    directed.mapper.SetCroppingRegionFlagsToSubVolume()
+    turned = Scene(directed_cube((1, 0, 0, 0, 1, 0, 0, 0, 1)), prop, 48, 40, centre=centre)
+    turned.vol.RotateZ(90.0)
+    turned.mapper.CroppingOn()
+    turned.mapper.SetCroppingRegionPlanes(4.25, 9.75, 5.75, 15.25, 5.25, 13.75)
+    turned.mapper.SetCroppingRegionFlagsToSubVolume()
+    a, b = directed.render(), turned.render()
+    np.testing.assert_allclose(a, b, atol=1e-5)
+    cols = columns_with_alpha(a, 20)
+    xs = [directed.pixel_x(i) for i in cols]
+    assert (min(xs), max(xs)) == (-15.0, -6.0)
+    rows = np.nonzero(a[:, cols[len(cols) // 2], 3] > 1e-4)[0]
+    zs = [directed.pixel_z(j) for j in rows]
+    assert (min(zs), max(zs)) == (6.0, 13.0)
+
+
+@pytest.mark.skipif(not os.environ.get("DISPLAY"), reason="needs an X display (run under xvfb-run)")
+def test_cropping_keeps_the_voxels_vtk_keeps_with_a_flipping_direction_matrix():
+    # A direction turning the data 180 degrees about z: VTK 9.1 converts the
+    # planes to voxels through the image's physical -> index map (its
+    # fixed-point mapper reports them after a render), in reversed order
+    # (so its own middle region is empty). The slit-light image shows the
+    # voxels between them, at their physical places.
+    from vtkmodules.vtkRenderingVolume import vtkFixedPointVolumeRayCastMapper
+
+    origin = (30.0, 40.0, 0.0)
+    img = directed_cube((-1.0, 0.0, 0.0, 0.0, -1.0, 0.0, 0.0, 0.0, 1.0), origin=origin)  # x 15..30, y 17..40
+    planes = (18.0, 26.0, 20.0, 38.0, 5.0, 14.0)
+    fixed = vtkFixedPointVolumeRayCastMapper()
+    s = Scene(img, step_property(threshold=0.5, opacity=0.3), 48, 40, centre=(22.5, 28.5, 9.5))
+    for m in (s.mapper, fixed):
+        m.CroppingOn()
+        m.SetCroppingRegionPlanes(*planes)
+        m.SetCroppingRegionFlagsToSubVolume()
+    fixed.SetInputData(img)
+    s.vol.SetMapper(fixed)
+    s.win.Render()
+    voxels = fixed.GetVoxelCroppingRegionPlanes()
+    s.vol.SetMapper(s.mapper)
+    a = s.render()
+    cols = columns_with_alpha(a, 20)
+    # Voxel i lies at physical x = 30 - i: x in [18, 26] is i in [4, 12].
+    assert voxels == pytest.approx((12.0, 4.0, 20.0, 2.0, 5.0, 14.0))
+    voxels = [sorted(voxels[a : a + 2])[k] for a in (0, 2, 4) for k in (0, 1)]
+    assert min(s.pixel_x(i) for i in cols) == pytest.approx(origin[0] - voxels[1], abs=0.5)
+    assert max(s.pixel_x(i) for i in cols) == pytest.approx(origin[0] - voxels[0], abs=0.5)
+    rows = np.nonzero(a[:, cols[len(cols) // 2], 3] > 1e-4)[0]
+    assert min(s.pixel_z(j) for j in rows) == pytest.approx(voxels[4], abs=0.5)
+    assert max(s.pixel_z(j) for j in rows) == pytest.approx(voxels[5], abs=0.5)
