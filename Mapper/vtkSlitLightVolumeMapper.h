@@ -37,7 +37,12 @@
  * Blend modes: composite (the paper's model), maximum, minimum and average
  * intensity (the density along the ray mapped through the transfer
  * functions, unlit) and additive (the sum of opacity x colour, unlit);
- * the others are refused with an error.
+ * the others are refused with an error. Every mode is exact for parallel
+ * and perspective cameras.
+ *
+ * Cropping: the CroppingRegionPlanes are x, y, z = const in the input's
+ * physical coordinates (origin, spacing and direction matrix, before the
+ * vtkVolume's matrix); clipping planes are in world coordinates.
  *
  * @sa vtkFixedPointVolumeRayCastMapper vtkImageReslice
  */
