@@ -247,11 +247,10 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
     impl.reslicedFrom = 0;
   }
 
-  // The camera. A perspective camera is rendered exactly (each row's rays
-  // fan out from the eye, SlitLightPerspective.h); `parallel` is the
-  // parallel view of the same height at the focal point, which decides the
-  // slice planes' orientation and stands in for perspective where that is
-  // not yet exact (projection blend modes).
+  // The camera. A perspective camera is rendered exactly, in every blend
+  // mode (each row's rays fan out from the eye, SlitLightPerspective.h);
+  // `parallel` is the parallel view of the same height at the focal point,
+  // which decides the slice planes' orientation.
   vtkCamera* cam = ren->GetActiveCamera();
   vtkNew<vtkCamera> parallel;
   parallel->DeepCopy(cam);
@@ -262,9 +261,9 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
       cam->GetDistance() * std::tan(vtkMath::RadiansFromDegrees(cam->GetViewAngle()) / 2.0));
   }
 
-  // Index -> world: the volume's matrix times the image's index -> physical.
-  vtkNew<vtkMatrix4x4> indexToWorld;
-  vtkMatrix4x4::Multiply4x4(vol->GetMatrix(), input->GetIndexToPhysicalMatrix(), indexToWorld);
+  // Sample index -> physical: the image's origin, spacing and direction.
+  vtkNew<vtkMatrix4x4> sampleToPhysical;
+  sampleToPhysical->DeepCopy(input->GetIndexToPhysicalMatrix());
   if (cells)
   {
     // Cell scalars are samples at the cell centres: half a voxel in.
@@ -273,8 +272,11 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
     {
       half->SetElement(a, 3, dims[a] > 1 ? 0.5 : 0.0);
     }
-    vtkMatrix4x4::Multiply4x4(indexToWorld, half, indexToWorld);
+    vtkMatrix4x4::Multiply4x4(sampleToPhysical, half, sampleToPhysical);
   }
+  // Index -> world: the volume's matrix times that.
+  vtkNew<vtkMatrix4x4> indexToWorld;
+  vtkMatrix4x4::Multiply4x4(vol->GetMatrix(), sampleToPhysical, indexToWorld);
   std::copy(&indexToWorld->Element[0][0], &indexToWorld->Element[0][0] + 16, impl.source.indexToWorld);
 
   double minSpacing = VTK_DOUBLE_MAX;
@@ -369,19 +371,12 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
   view.width = grid.width;
   view.height = grid.height;
   view.dt = step;
-  bool perspective = false;
-  if (!cam->GetParallelProjection())
+  const bool perspective = !cam->GetParallelProjection();
+  if (perspective)
   {
     kernel.view = view;
     slitlight::SetUpPerspective(cam, static_cast<double>(grid.width) / grid.height, impl.source.indexToWorld,
       impl.source.dims, light, kernel.view.persp);
-    perspective = blend == slitlight::Blend::Composite;
-    if (!perspective && !this->WarnedPerspective)
-    {
-      vtkWarningMacro("Blend modes other than composite are not yet rendered in exact "
-                      "perspective: the equivalent parallel view is rendered.");
-      this->WarnedPerspective = true;
-    }
   }
   slitlight::Prepared* volume = &impl.source;
   this->LastRenderWasDirect = perspective ||
@@ -459,7 +454,7 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
     this->Shadows != 0, impl.tables);
 
   slitlight::Volume kv;
-  if (!this->SetUpRegion(input, volume->toSource, kv.region))
+  if (!this->SetUpRegion(&sampleToPhysical->Element[0][0], volume->toSource, kv.region))
   {
     return nullptr;
   }
@@ -474,7 +469,7 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
   kernel.view = view;
   kernel.view.persp = persp;
   kernel.view.persp.enabled = perspective;
-  if (depth && (cam->GetParallelProjection() || perspective))
+  if (depth)
   {
     // The depth at each computed pixel's centre (the nearest pixel's).
     impl.depth.resize(static_cast<size_t>(cw) * ch);
@@ -604,7 +599,7 @@ vtkDataArray* vtkSlitLightVolumeMapper::SelectScalars(vtkImageData* input,
 }
 
 bool vtkSlitLightVolumeMapper::SetUpRegion(
-  vtkImageData* input, const double toSource[16], slitlight::Region& region)
+  const double sampleToPhysical[16], const double toSource[16], slitlight::Region& region)
 {
   vtkPlaneCollection* planes = this->ClippingPlanes;
   const int clipCount = planes ? planes->GetNumberOfItems() : 0;
@@ -615,26 +610,29 @@ bool vtkSlitLightVolumeMapper::SetUpRegion(
   }
   region = slitlight::Region();
   region.active = this->Cropping || clipCount > 0;
-  for (int r = 0; r < 3; ++r)
-  {
-    for (int c = 0; c < 3; ++c)
+  auto affine = [](const double m[16], glm::dmat3& linear, glm::dvec3& offset) {
+    for (int r = 0; r < 3; ++r)
     {
-      region.toSource[c][r] = toSource[4 * r + c];
+      for (int c = 0; c < 3; ++c)
+      {
+        linear[c][r] = m[4 * r + c];
+      }
+      offset[r] = m[4 * r + 3];
     }
-    region.toSourceOffset[r] = toSource[4 * r + 3];
-  }
-  double origin[3], spacing[3];
-  input->GetOrigin(origin);
-  input->GetSpacing(spacing);
+  };
+  affine(toSource, region.toSource, region.toSourceOffset);
   if (this->Cropping)
   {
-    // Cropping planes are in the data's coordinates, as for VTK's mappers.
+    // Cropping planes are x, y, z = const in the data's physical
+    // coordinates (origin, spacing and direction, before the volume's
+    // matrix), as VTK 9.1's vtkVolumeMapper converts them for
+    // vtkFixedPointVolumeRayCastMapper (docs/features.md).
     region.cropping = true;
     region.flags = this->CroppingRegionFlags;
+    affine(sampleToPhysical, region.toPhysical, region.toPhysicalOffset);
     for (int a = 0; a < 3; ++a)
     {
-      double lo = (this->CroppingRegionPlanes[2 * a] - origin[a]) / spacing[a];
-      double hi = (this->CroppingRegionPlanes[2 * a + 1] - origin[a]) / spacing[a];
+      const double lo = this->CroppingRegionPlanes[2 * a], hi = this->CroppingRegionPlanes[2 * a + 1];
       region.planes[2 * a] = std::min(lo, hi);
       region.planes[2 * a + 1] = std::max(lo, hi);
     }

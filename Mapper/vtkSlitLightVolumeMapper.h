@@ -37,7 +37,12 @@
  * Blend modes: composite (the paper's model), maximum, minimum and average
  * intensity (the density along the ray mapped through the transfer
  * functions, unlit) and additive (the sum of opacity x colour, unlit);
- * the others are refused with an error.
+ * the others are refused with an error. Every mode is exact for parallel
+ * and perspective cameras.
+ *
+ * Cropping: the CroppingRegionPlanes are x, y, z = const in the input's
+ * physical coordinates (origin, spacing and direction matrix, before the
+ * vtkVolume's matrix); clipping planes are in world coordinates.
  *
  * @sa vtkFixedPointVolumeRayCastMapper vtkImageReslice
  */
@@ -267,10 +272,9 @@ public:
    * does: in Render(), view rays stop at the surfaces already in the depth
    * buffer, so geometry in front hides the volume and the volume hides
    * geometry behind it. Light rays are not blocked by polygons (no shadows
-   * of geometry on the volume). With a perspective camera where the light
-   * falls back to the parallel view (see docs/model.md) the volume is drawn
-   * without intermixing. RenderToImage() has no depth buffer and renders
-   * the volume alone.
+   * of geometry on the volume), in parallel and perspective and in every
+   * blend mode. RenderToImage() has no depth buffer and renders the volume
+   * alone.
    */
   vtkSetClampMacro(IntermixIntersectingGeometry, vtkTypeBool, 0, 1);
   vtkGetMacro(IntermixIntersectingGeometry, vtkTypeBool);
@@ -333,7 +337,6 @@ protected:
   bool LastRenderWasDirect = true;
   double LastRenderTime = 0.0;
   bool LastRenderAborted = false;
-  bool WarnedPerspective = false;
   bool WarnedDirectionalOffPlane = false;
   bool WarnedLights = false;
   bool WarnedGradientOpacity = false;
@@ -347,8 +350,11 @@ protected:
   vtkDataArray* SelectScalars(vtkImageData* input, vtkVolumeProperty* property, int& component,
     int sampleDims[3], bool& cells);
 
-  /// Cropping and clipping planes in the rendered volume's index space.
-  bool SetUpRegion(vtkImageData* input, const double toSource[16], slitlight::Region& region);
+  /// Cropping and clipping planes for the rendered volume; sampleToPhysical
+  /// maps the input's sample index to its physical coordinates, toSource
+  /// the rendered index to the input's (row-major 4x4s).
+  bool SetUpRegion(
+    const double sampleToPhysical[16], const double toSource[16], slitlight::Region& region);
 
   vtkImageData* Image = nullptr;
   vtkRayCastImageDisplayHelper* DisplayHelper = nullptr;
