@@ -47,10 +47,21 @@ struct SliceLookup
   int nx = 1;
   int di = 0, dj = 0;                       // offsets to the next voxel in x and y (0 for one voxel)
   float xMax = 0.0f, yMax = 0.0f;
+  const unsigned char *occ0 = nullptr, *occ1 = nullptr; // the slices' blocks (null: no skipping)
+  int bx = 0;
 
   void SetUp(const Plane& plane)
   {
     const Volume& v = *plane.vol;
+    if (v.occupied)
+    {
+      const size_t blocks = static_cast<size_t>(v.blocks[0]) * v.blocks[1];
+      bx = v.blocks[0];
+      const int n0 = S == Sampling::Nearest ? (plane.f < 0.5f ? plane.k0 : plane.k1) : plane.k0;
+      const int n1 = S == Sampling::Nearest ? n0 : plane.k1;
+      occ0 = v.occupied + n0 * blocks;
+      occ1 = v.occupied + n1 * blocks;
+    }
     const size_t slice = static_cast<size_t>(v.dims[0]) * v.dims[1];
     nx = v.dims[0];
     di = v.dims[0] > 1 ? 1 : 0;
@@ -79,6 +90,44 @@ struct SliceLookup
     fx = x - i;
     fy = y - j;
     at = static_cast<size_t>(j) * nx + i;
+  }
+
+  /// The block of cells that (x, y) lies in, as Cell() finds the cell.
+  SLITLIGHT_INLINE void Block(float x, float y, int& a, int& b) const
+  {
+    x = std::min(std::max(x, 0.0f), xMax);
+    y = std::min(std::max(y, 0.0f), yMax);
+    a = std::min(static_cast<int>(x), std::max(nx - 2, 0)) >> BlockShift;
+    b = std::min(static_cast<int>(y), std::max(static_cast<int>(yMax) - 1, 0)) >> BlockShift;
+  }
+
+  /// False when the block of (x, y) holds nothing but empty densities.
+  SLITLIGHT_INLINE bool Occupied(float x, float y) const
+  {
+    int a, b;
+    this->Block(x, y, a, b);
+    const size_t at = static_cast<size_t>(b) * bx + a;
+    return occ0[at] || (S == Sampling::Between && occ1[at]);
+  }
+
+  /// The first sample after k (at (x, y), moving (dx, dy) per sample) that
+  /// may lie outside the block of (x, y): the ray's exit from the block,
+  /// rounded down a little so that no sample of the next block is missed.
+  SLITLIGHT_INLINE int PastBlock(float x, float y, float dx, float dy, int k) const
+  {
+    int a, b;
+    this->Block(x, y, a, b);
+    const float size = static_cast<float>(1 << BlockShift);
+    auto exit = [size](float p, float d, int block) {
+      if (d > 0.0f)
+      {
+        return ((block + 1) * size - p) / d;
+      }
+      return d < 0.0f ? (p - block * size) / -d : std::numeric_limits<float>::infinity();
+    };
+    const float steps = std::min(exit(x, dx, a), exit(y, dy, b));
+    const float whole = std::floor(steps * (1.0f - 1e-5f) - 1e-4f);
+    return whole >= 1.0f ? k + (whole < 1e8f ? static_cast<int>(whole) : 100000000) : k + 1;
   }
 
   SLITLIGHT_INLINE float Density(float x, float y) const
@@ -262,15 +311,22 @@ void Renderer::Composite(const detail::Plane& plane, const CompositePlane& cp, S
       const glm::dvec3 c = origin + static_cast<double>(i) * view.colStep;
       const glm::vec2 c0(c);
       float lightT = 1.0f; // ABSORP_PATH1 of this column's light ray
-      for (int k = s.colFirst[i]; k <= s.colLast[i] && open(ray.T); ++k)
+      for (int k = s.colFirst[i]; k <= s.colLast[i] && open(ray.T);)
       {
         const float fk = static_cast<float>(k);
-        const int idx = sample(ray, c0.x + fk * depthStep.x, c0.y + fk * depthStep.y,
-          i * du, view.tMin + fk * dt, lightT);
+        const float x = c0.x + fk * depthStep.x, y = c0.y + fk * depthStep.y;
+        if (look.occ0 && !look.Occupied(x, y))
+        {
+          // Empty space: the light crosses it unchanged.
+          k = look.PastBlock(x, y, depthStep.x, depthStep.y, k);
+          continue;
+        }
+        const int idx = sample(ray, x, y, i * du, view.tMin + fk * dt, lightT);
         if (I == Incident::AlongView && idx >= 0)
         {
           lightT *= stepT[idx];
         }
+        ++k;
       }
     }
   }
@@ -300,8 +356,12 @@ void Renderer::Composite(const detail::Plane& plane, const CompositePlane& cp, S
           continue;
         }
         const float u = i * du;
-        sample(ray, l0.x + i * colStep.x, l0.y + i * colStep.y, u, t,
-          bundle.Light(static_cast<double>(t), static_cast<double>(u)));
+        const float x = l0.x + i * colStep.x, y = l0.y + i * colStep.y;
+        if (look.occ0 && !look.Occupied(x, y))
+        {
+          continue; // empty space
+        }
+        sample(ray, x, y, u, t, bundle.Light(static_cast<double>(t), static_cast<double>(u)));
       }
       if (!anyOpen)
       {
@@ -319,6 +379,10 @@ void Renderer::Composite(const detail::Plane& plane, const CompositePlane& cp, S
           (region && !vol->region.Visible(x, y, plane.z)))
         {
           continue; // outside the volume: nothing absorbs
+        }
+        if (look.occ0 && !look.Occupied(x, y))
+        {
+          continue; // empty space
         }
         const int idx = static_cast<int>(look.Density(x, y) * scale + 0.5f);
         const float sigma = extinction[idx];

@@ -14,6 +14,7 @@
 
 #include "SlitLightRays.h"
 #include "SlitLightRegion.h"
+#include "SlitLightVolumePrep.h"
 
 #include <glm/glm.hpp>
 
@@ -45,7 +46,30 @@ struct Volume
   int dims[3] = { 0, 0, 0 };
   Region region;                   // what cropping and clipping leave
   bool nearest = false;            // nearest-neighbour instead of (tri)linear interpolation
+  // Empty-space skipping: per slice and block of cells (SlitLightVolumePrep.h),
+  // 1 if some density the block interpolates is not empty; null: no skipping.
+  const unsigned char* occupied = nullptr;
+  int blocks[2] = { 0, 0 };
 };
+
+/// Marks the blocks whose density range holds a density that is not empty
+/// (Tables::empty), from the blocks' ranges (min, max interleaved).
+template <typename TablesT>
+void Occupancy(const TablesT& tab, const float* range, size_t blocks, unsigned char* occupied)
+{
+  // Non-empty entries of the table up to each index: a range is occupied
+  // when the count rises across it.
+  std::vector<int> upTo(tab.size + 1, 0);
+  for (int i = 0; i < tab.size; ++i)
+  {
+    upTo[i + 1] = upTo[i] + (tab.empty[i] ? 0 : 1);
+  }
+  for (size_t b = 0; b < blocks; ++b)
+  {
+    const int lo = tab.Index(range[2 * b]), hi = tab.Index(range[2 * b + 1]);
+    occupied[b] = upTo[hi + 1] - upTo[lo] > 0 ? 1 : 0;
+  }
+}
 
 /// Look-up tables over the normalized density (section 3.3: "the use of
 /// look-up tables will speed up the computation").

@@ -22,7 +22,9 @@ struct Prepared
   double toSource[16] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1 }; // index -> input index
   vtkMTimeType builtFrom = 0; // the modification time of what it was built from
   bool sobel = false;         // the gradient estimator used
+  std::vector<float> blockRange; // per slice and block: min and max density (empty: not built)
 };
+
 
 /// Runs fn(b, e) over [first, last) with vtkSMPTools, on `threads` threads (0: default).
 template <typename Fn>
@@ -47,6 +49,17 @@ inline void ComputeGradients(Prepared& v, bool sobel, int threads)
   ParallelFor(threads, 0, v.dims[2], 1, [&](vtkIdType b, vtkIdType e) {
     (sobel ? slitlight::SobelGradient : slitlight::CentralDifferences)(
       v.density.data(), v.dims, v.gradient.data(), static_cast<int>(b), static_cast<int>(e));
+  });
+}
+
+/// The block ranges for empty-space skipping (built once per volume).
+inline void ComputeBlockRanges(Prepared& v, int threads)
+{
+  v.blockRange.resize(
+    2 * static_cast<size_t>(BlockCount(v.dims[0])) * BlockCount(v.dims[1]) * v.dims[2]);
+  ParallelFor(threads, 0, v.dims[2], 1, [&](vtkIdType b, vtkIdType e) {
+    slitlight::BlockRanges(
+      v.density.data(), v.dims, v.blockRange.data(), static_cast<int>(b), static_cast<int>(e));
   });
 }
 

@@ -82,5 +82,6 @@ void Reslice(const ImageFrame& frame, double spacing, int threads, const Prepare
   const float* op = static_cast<const float*>(out->GetVoidPointer(0));
   dst.density.assign(op, op + out->GetNumberOfTuples());
   dst.gradient.clear();
+  dst.blockRange.clear();
 }
 } // namespace slitlight

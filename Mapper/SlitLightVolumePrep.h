@@ -59,6 +59,50 @@ inline void CentralDifferences(
   }
 }
 
+/// Empty-space skipping: the volume's cells are grouped per slice into
+/// square blocks of 2^shift x 2^shift cells; a block's range is the lowest
+/// and highest density of the voxels its cells interpolate (the cells'
+/// corners, so one voxel wider than the block on the far sides).
+constexpr int BlockShift = 3;
+
+inline int BlockCount(int voxels)
+{
+  const int cells = std::max(voxels - 1, 1);
+  return (cells + (1 << BlockShift) - 1) >> BlockShift;
+}
+
+/// Block ranges (min, max interleaved) of slices [kBegin, kEnd).
+inline void BlockRanges(const float* d, const int dims[3], float* range, int kBegin, int kEnd)
+{
+  const std::ptrdiff_t nx = dims[0], ny = dims[1];
+  const int bx = BlockCount(dims[0]), by = BlockCount(dims[1]);
+  const int B = 1 << BlockShift;
+  for (std::ptrdiff_t k = kBegin; k < kEnd; ++k)
+  {
+    const float* slice = d + k * nx * ny;
+    for (int b = 0; b < by; ++b)
+    {
+      for (int a = 0; a < bx; ++a)
+      {
+        float lo = 1.0f, hi = 0.0f;
+        const std::ptrdiff_t j1 = std::min<std::ptrdiff_t>((b + 1) * B, ny - 1);
+        const std::ptrdiff_t i1 = std::min<std::ptrdiff_t>((a + 1) * B, nx - 1);
+        for (std::ptrdiff_t j = b * B; j <= j1; ++j)
+        {
+          for (std::ptrdiff_t i = a * B; i <= i1; ++i)
+          {
+            lo = std::min(lo, slice[j * nx + i]);
+            hi = std::max(hi, slice[j * nx + i]);
+          }
+        }
+        float* r = range + 2 * ((k * by + b) * bx + a);
+        r[0] = lo;
+        r[1] = hi;
+      }
+    }
+  }
+}
+
 /// The 3x3x3 Sobel gradient in index units: central differences along each
 /// axis smoothed by (1 2 1) / 4 along the other two; borders clamped.
 inline void SobelGradient(const float* d, const int dims[3], float* grad, int kBegin, int kEnd)

@@ -69,6 +69,7 @@ struct vtkSlitLightVolumeMapper::Internals
   bool gradientsWanted = false;
   slitlight::Tables tables;
   slitlight::FrameTables frameTables;
+  std::vector<unsigned char> occupied; // per block: not empty under the current tables
   std::vector<unsigned char> texture; // what Render() draws
   std::vector<float> coarse;          // the computed pixels at an image sample distance > 1
   std::vector<float> depth;           // the depth buffer at the computed pixels
@@ -238,6 +239,7 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
         return nullptr;
     }
     impl.source.gradient.clear();
+    impl.source.blockRange.clear();
     std::copy(sampleDims, sampleDims + 3, impl.source.dims);
     impl.source.builtFrom = std::max(scalars->GetMTime(), input->GetMTime());
     impl.scalarsUsed = scalars;
@@ -461,6 +463,18 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
   kv.density = volume->density.data();
   kv.nearest = property->GetInterpolationType() == VTK_NEAREST_INTERPOLATION;
   kv.gradient = shade ? volume->gradient.data() : nullptr;
+  if (this->EmptySpaceSkipping)
+  {
+    if (volume->blockRange.empty())
+    {
+      slitlight::ComputeBlockRanges(*volume, this->NumberOfThreads);
+    }
+    impl.occupied.resize(volume->blockRange.size() / 2);
+    slitlight::Occupancy(impl.tables, volume->blockRange.data(), impl.occupied.size(), impl.occupied.data());
+    kv.occupied = impl.occupied.data();
+    kv.blocks[0] = slitlight::BlockCount(volume->dims[0]);
+    kv.blocks[1] = slitlight::BlockCount(volume->dims[1]);
+  }
   std::copy(volume->dims, volume->dims + 3, kv.dims);
   kernel.vol = &kv;
   kernel.tab = &impl.tables;
@@ -754,6 +768,7 @@ void vtkSlitLightVolumeMapper::SetPreset(int preset)
   this->SetTerminationThreshold(v.termination);
   this->SetLookupTableSize(v.table);
   this->SetLightRaySpacing(v.lightRays);
+  this->SetGradientEstimator(CENTRAL_DIFFERENCES);
   this->SetDoublePrecision(v.precision);
   if (preset == PRESET_REFERENCE)
   {
@@ -774,6 +789,7 @@ void vtkSlitLightVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
      << (this->GradientEstimator == SOBEL ? "Sobel" : "central differences") << "\n";
   os << indent << "LightRaySpacing: " << this->LightRaySpacing << "\n";
   os << indent << "DoublePrecision: " << this->DoublePrecision << "\n";
+  os << indent << "EmptySpaceSkipping: " << this->EmptySpaceSkipping << "\n";
   os << indent << "DensityWindow: " << this->DensityWindow[0] << ", " << this->DensityWindow[1]
      << "\n";
   os << indent << "ScatteringFunction: " << this->ScatteringFunction << "\n";

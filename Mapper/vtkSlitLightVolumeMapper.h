@@ -190,6 +190,17 @@ public:
   vtkBooleanMacro(DoublePrecision, vtkTypeBool);
   ///@}
 
+  ///@{
+  /**
+   * Skip blocks of 8x8 cells of a slice whose densities are all empty under
+   * the transfer functions (default on). Exact: such blocks neither absorb
+   * nor return light. Off only to measure what it saves.
+   */
+  vtkSetClampMacro(EmptySpaceSkipping, vtkTypeBool, 0, 1);
+  vtkGetMacro(EmptySpaceSkipping, vtkTypeBool);
+  vtkBooleanMacro(EmptySpaceSkipping, vtkTypeBool);
+  ///@}
+
   /// Speed-and-accuracy presets (docs/accuracy.md gives their time and error).
   enum PresetType
   {
@@ -202,7 +213,8 @@ public:
   /**
    * Sets SampleDistance (0), SamplesPerVoxel, PlaneSampling,
    * ImageSampleDistance (and its minimum), TerminationThreshold,
-   * LookupTableSize, LightRaySpacing and DoublePrecision to a preset.
+   * LookupTableSize, LightRaySpacing, GradientEstimator (central
+   * differences) and DoublePrecision to a preset.
    * REFERENCE is the converged reference the presets are measured against
    * (it also turns AutoAdjustSampleDistances off, so that interaction never
    * coarsens it). Interpolation stays the volume property's.
@@ -321,6 +333,7 @@ protected:
   int GradientEstimator = CENTRAL_DIFFERENCES;
   double LightRaySpacing = 1.0;
   vtkTypeBool DoublePrecision = 0;
+  vtkTypeBool EmptySpaceSkipping = 1;
   double DensityWindow[2] = { 0.0, 0.0 };
   vtkPiecewiseFunction* ScatteringFunction = nullptr;
   int NumberOfThreads = 0;
