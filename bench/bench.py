@@ -509,9 +509,9 @@ def section_speed(b):
             if rep_med is not None:
                 extra.append(f"{label}: every frame resliced ({resliced}/{len(direct)}); the reslice costs about "
                              f"{sl_med - rep_med:.3f} s of the {sl_med:.3f} s median frame; re-rendering the same "
-                             f"orientation (reslice reused) takes {rep_med:.3f} s, i.e. "
-                             f"{fp_med / rep_med:.3g}x faster than fixed-point (the target is judged on the "
-                             "per-frame median, reslice included).")
+                             f"orientation (reslice reused) takes {rep_med:.3f} s: fixed-point / slit-light "
+                             f"{fp_med / rep_med:.3g} (the target is judged on the per-frame median, reslice "
+                             "included).")
             b.log(f"  {label}: same-view check, non-black pixels agree (IoU) {iou:.3f}; fixed-point "
                   f"ImageSampleDistance {fixed.still[-1][0]:g}, allocated render time {fixed.still[-1][1]:g} s")
         slit.close()
@@ -781,6 +781,11 @@ def main(argv=None):
     for line in head:
         log(line)
     log("")
+
+    # Import the slit-light package before the fixed-point window exists: imported
+    # after it, the window was seen never to be cleared between frames (each
+    # frame drawn over the last, which the same-view check caught).
+    from slitlight import scenes  # noqa: F401
 
     b = Bench(args, log)
     if needs_window:
