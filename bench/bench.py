@@ -550,6 +550,10 @@ def section_threads(b):
     prop, _ = scenes.paper_property(spec["window"], shade=True)
     runs = [(n, Slit(b, image, prop, threads=n)) for n in counts]
     rows, notes = [], []
+    load = os.getloadavg()[0]
+    if load > 0.5 * usable_cores():
+        notes.append(f"The 1-minute load was {load:.2f} on {usable_cores()} cores when this section started: the "
+                     "extra threads competed with other processes, so the speed-up is understated.")
     for elevation in args.elevations:
         times = {n: [] for n in counts}
         for az in args.azimuths:
