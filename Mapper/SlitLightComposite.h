@@ -37,10 +37,15 @@ SLITLIGHT_INLINE float FastExp(float x)
   return p * scale;
 }
 
-/// In-plane lookups of the density and its gradient for one plane.
+/// In-plane lookups of the density and its gradient for one plane (for a
+/// tilted plane, in the two slices around the current sample: AtZ).
 template <Sampling S>
 struct SliceLookup
 {
+  const Volume* vol = nullptr;
+  size_t slice = 0, blocks = 0; // voxels per slice, blocks per slice
+  int nz = 1, kCur = -1;
+  float zMax = 0.0f;
   const float *d0 = nullptr, *d1 = nullptr; // the plane's two slices (the same for OnSlice)
   const float *g0 = nullptr, *g1 = nullptr; // their gradients (3 per voxel), or null
   float f = 0.0f;                           // weight of d1
@@ -53,6 +58,12 @@ struct SliceLookup
   void SetUp(const Plane& plane)
   {
     const Volume& v = *plane.vol;
+    vol = &v;
+    slice = static_cast<size_t>(v.dims[0]) * v.dims[1];
+    blocks = static_cast<size_t>(v.blocks[0]) * v.blocks[1];
+    nz = v.dims[2];
+    zMax = static_cast<float>(nz - 1);
+    kCur = -1;
     if (v.occupied)
     {
       const size_t blocks = static_cast<size_t>(v.blocks[0]) * v.blocks[1];
@@ -78,6 +89,28 @@ struct SliceLookup
     d1 = v.density + k1 * slice;
     g0 = v.gradient ? v.gradient + 3 * plane.k0 * slice : nullptr;
     g1 = v.gradient ? v.gradient + 3 * plane.k1 * slice : nullptr;
+  }
+
+  /// A tilted plane: the slices around index height z become the plane's.
+  SLITLIGHT_INLINE void AtZ(float z)
+  {
+    const float zc = std::min(std::max(z, 0.0f), zMax);
+    const int k = std::min(static_cast<int>(zc), std::max(nz - 2, 0));
+    f = zc - k;
+    if (k != kCur)
+    {
+      kCur = k;
+      const int k1 = std::min(k + 1, nz - 1);
+      d0 = vol->density + k * slice;
+      d1 = vol->density + k1 * slice;
+      g0 = vol->gradient ? vol->gradient + 3 * k * slice : nullptr;
+      g1 = vol->gradient ? vol->gradient + 3 * k1 * slice : nullptr;
+      if (vol->occupied)
+      {
+        occ0 = vol->occupied + k * blocks;
+        occ1 = vol->occupied + k1 * blocks;
+      }
+    }
   }
 
   /// The cell of (x, y): its first voxel and the weights (x, y are clamped).
@@ -107,25 +140,30 @@ struct SliceLookup
     int a, b;
     this->Block(x, y, a, b);
     const size_t at = static_cast<size_t>(b) * bx + a;
-    return occ0[at] || (S == Sampling::Between && occ1[at]);
+    return occ0[at] || ((S == Sampling::Between || S == Sampling::Free) && occ1[at]);
   }
 
-  /// The first sample after k (at (x, y), moving (dx, dy) per sample) that
-  /// may lie outside the block of (x, y): the ray's exit from the block,
-  /// rounded down a little so that no sample of the next block is missed.
-  SLITLIGHT_INLINE int PastBlock(float x, float y, float dx, float dy, int k) const
+  /// The first sample after k (at p, moving d per sample) that may lie
+  /// outside the block of p (and, for a tilted plane, outside its cell in
+  /// z): the ray's exit from the block, rounded down a little so that no
+  /// sample of the next block is missed.
+  SLITLIGHT_INLINE int PastBlock(const glm::vec3& p, const glm::vec3& d, int k) const
   {
     int a, b;
-    this->Block(x, y, a, b);
-    const float size = static_cast<float>(1 << BlockShift);
-    auto exit = [size](float p, float d, int block) {
-      if (d > 0.0f)
+    this->Block(p.x, p.y, a, b);
+    auto exit = [](float q, float dq, int block, float size) {
+      if (dq > 0.0f)
       {
-        return ((block + 1) * size - p) / d;
+        return ((block + 1) * size - q) / dq;
       }
-      return d < 0.0f ? (p - block * size) / -d : std::numeric_limits<float>::infinity();
+      return dq < 0.0f ? (q - block * size) / -dq : std::numeric_limits<float>::infinity();
     };
-    const float steps = std::min(exit(x, dx, a), exit(y, dy, b));
+    const float size = static_cast<float>(1 << BlockShift);
+    float steps = std::min(exit(p.x, d.x, a, size), exit(p.y, d.y, b, size));
+    if (S == Sampling::Free && nz > 1)
+    {
+      steps = std::min(steps, exit(std::min(std::max(p.z, 0.0f), zMax), d.z, kCur, 1.0f));
+    }
     const float whole = std::floor(steps * (1.0f - 1e-5f) - 1e-4f);
     return whole >= 1.0f ? k + (whole < 1e8f ? static_cast<int>(whole) : 100000000) : k + 1;
   }
@@ -147,6 +185,7 @@ struct SliceLookup
     };
     const float a = bilinear(d0);
     return S == Sampling::OnSlice ? a : Lerp(a, bilinear(d1), f);
+    // (Between and Free: linear between the two slices)
   }
 
   /// The interpolated gradient in index units (trilinear between the
@@ -263,7 +302,7 @@ void Renderer::Composite(const detail::Plane& plane, const CompositePlane& cp, S
 
   // Index point of (column i, depth sample k): origin + i colStep + k depthStep.
   const glm::dvec3 origin = cp.base + view.tMin * view.depthStep;
-  const glm::vec2 colStep(view.colStep), depthStep(view.depthStep * view.dt);
+  const glm::vec3 colStep(view.colStep), depthStep(view.depthStep * view.dt);
 
   s.rays.count = 0;
   std::vector<detail::ViewRay<Acc>>& rays = ViewRays<Acc>(s);
@@ -272,8 +311,9 @@ void Renderer::Composite(const detail::Plane& plane, const CompositePlane& cp, S
   // One sample: light returned towards the viewer (equations 3-7) is added
   // to the view ray through what lies in front of it, then the view ray is
   // attenuated (ABSORP_PATH2). Returns the density's table index, -1 if empty.
-  auto sample = [&](detail::ViewRay<Acc>& ray, float x, float y, float u, float t, float incident) {
-    if (region && !vol->region.Visible(x, y, plane.z))
+  auto sample = [&](detail::ViewRay<Acc>& ray, const glm::vec3& p, float u, float t, float incident) {
+    const float x = p.x, y = p.y;
+    if (region && !vol->region.Visible(x, y, S == Sampling::Free ? p.z : plane.z))
     {
       return -1;
     }
@@ -308,20 +348,23 @@ void Renderer::Composite(const detail::Plane& plane, const CompositePlane& cp, S
     for (int i = cp.iLo; i <= cp.iHi; ++i)
     {
       detail::ViewRay<Acc>& ray = rays[i - cp.iLo];
-      const glm::dvec3 c = origin + static_cast<double>(i) * view.colStep;
-      const glm::vec2 c0(c);
+      const glm::vec3 c0(origin + static_cast<double>(i) * view.colStep);
       float lightT = 1.0f; // ABSORP_PATH1 of this column's light ray
       for (int k = s.colFirst[i]; k <= s.colLast[i] && open(ray.T);)
       {
         const float fk = static_cast<float>(k);
-        const float x = c0.x + fk * depthStep.x, y = c0.y + fk * depthStep.y;
-        if (look.occ0 && !look.Occupied(x, y))
+        const glm::vec3 p = c0 + fk * depthStep;
+        if (S == Sampling::Free)
+        {
+          look.AtZ(p.z);
+        }
+        if (look.occ0 && !look.Occupied(p.x, p.y))
         {
           // Empty space: the light crosses it unchanged.
-          k = look.PastBlock(x, y, depthStep.x, depthStep.y, k);
+          k = look.PastBlock(p, depthStep, k);
           continue;
         }
-        const int idx = sample(ray, x, y, i * du, view.tMin + fk * dt, lightT);
+        const int idx = sample(ray, p, i * du, view.tMin + fk * dt, lightT);
         if (I == Incident::AlongView && idx >= 0)
         {
           lightT *= stepT[idx];
@@ -338,13 +381,13 @@ void Renderer::Composite(const detail::Plane& plane, const CompositePlane& cp, S
     this->DepthRays(bundle, +1, cp.iLo, cp.iHi, VTK_SLIT_INF);
     const float* extinction = tab->extinction.data();
     const float tMin = static_cast<float>(view.tMin);
-    const glm::vec2 colPerU(view.colStep / view.du);
+    const glm::vec3 colPerU(view.colStep / view.du);
     for (int k = 0; k < cp.nT; ++k)
     {
       const float fk = static_cast<float>(k);
       const float t = tMin + fk * dt;
       const glm::dvec3 line = origin + static_cast<double>(k) * view.dt * view.depthStep;
-      const glm::vec2 l0(line);
+      const glm::vec3 l0(line);
       bool anyOpen = false;
       for (int i = cp.iLo; i <= cp.iHi; ++i)
       {
@@ -356,12 +399,16 @@ void Renderer::Composite(const detail::Plane& plane, const CompositePlane& cp, S
           continue;
         }
         const float u = i * du;
-        const float x = l0.x + i * colStep.x, y = l0.y + i * colStep.y;
-        if (look.occ0 && !look.Occupied(x, y))
+        const glm::vec3 p = l0 + static_cast<float>(i) * colStep;
+        if (S == Sampling::Free)
+        {
+          look.AtZ(p.z);
+        }
+        if (look.occ0 && !look.Occupied(p.x, p.y))
         {
           continue; // empty space
         }
-        sample(ray, x, y, u, t, bundle.Light(static_cast<double>(t), static_cast<double>(u)));
+        sample(ray, p, u, t, bundle.Light(static_cast<double>(t), static_cast<double>(u)));
       }
       if (!anyOpen)
       {
@@ -374,11 +421,17 @@ void Renderer::Composite(const detail::Plane& plane, const CompositePlane& cp, S
           continue;
         }
         const float b = static_cast<float>(bundle.Position(r, t));
-        float x = l0.x + b * colPerU.x, y = l0.y + b * colPerU.y;
+        const glm::vec3 p = l0 + b * colPerU;
+        const float x = p.x, y = p.y;
         if (!(x >= -1e-4f && y >= -1e-4f && x <= look.xMax + 1e-4f && y <= look.yMax + 1e-4f) ||
-          (region && !vol->region.Visible(x, y, plane.z)))
+          (S == Sampling::Free && !(p.z >= -1e-4f && p.z <= look.zMax + 1e-4f)) ||
+          (region && !vol->region.Visible(x, y, S == Sampling::Free ? p.z : plane.z)))
         {
           continue; // outside the volume: nothing absorbs
+        }
+        if (S == Sampling::Free)
+        {
+          look.AtZ(p.z);
         }
         if (look.occ0 && !look.Occupied(x, y))
         {
@@ -460,7 +513,11 @@ void Renderer::CompositeLit(const detail::Plane& plane, const CompositePlane& cp
 
 inline void Renderer::FrontToBack(const detail::Plane& plane, const CompositePlane& cp, Scratch& s) const
 {
-  if (vol->nearest)
+  if (plane.free)
+  {
+    this->CompositeLit<Sampling::Free>(plane, cp, s);
+  }
+  else if (vol->nearest)
   {
     this->CompositeLit<Sampling::Nearest>(plane, cp, s);
   }

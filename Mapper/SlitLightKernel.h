@@ -143,6 +143,9 @@ struct View
   const float* stopDepth = nullptr;
   double depthLength = 0.0;
   double clipNear = 0.0, clipFar = 0.0; // the camera's clipping range (perspective)
+  // Oblique planes sampled in place (not resliced): every step has a z
+  // component. Composite only, with a light for which one pass is exact.
+  bool tilted = false;
 };
 
 /// How samples along a view ray combine. Composite is the paper's model;
@@ -173,7 +176,8 @@ enum class Sampling
 {
   OnSlice,
   Between,
-  Nearest
+  Nearest,
+  Free // a tilted plane (an oblique view, not resliced): trilinear everywhere
 };
 
 /// Where the incident light comes from: no shadows (the slit's full
@@ -532,6 +536,12 @@ private:
   /// Builds the plane through row j; false when the row misses the volume.
   bool SetUpPlane(int j, detail::Plane& plane) const
   {
+    if (view.tilted)
+    {
+      plane.vol = vol;
+      plane.free = true;
+      return true;
+    }
     return this->PlaneAt(view.origin.z + j * view.rowStep.z, plane);
   }
 
@@ -541,7 +551,7 @@ private:
   {
     const glm::dvec3 p = base + static_cast<double>(i) * view.colStep;
     double lo = view.tMin, hi = view.tMax;
-    for (int a = 0; a < 2; ++a)
+    for (int a = 0; a < (view.tilted ? 3 : 2); ++a)
     {
       const double maxIdx = vol->dims[a] - 1;
       const double dir = view.depthStep[a];

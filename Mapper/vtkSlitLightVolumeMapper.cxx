@@ -383,6 +383,16 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
   slitlight::Prepared* volume = &impl.source;
   this->LastRenderWasDirect = perspective ||
     slitlight::PlaneView(frame, impl.source.indexToWorld, impl.source.dims, step, view);
+  // An oblique view is resliced (the paper's remedy), or its tilted planes
+  // are sampled in place where one front-to-back pass is exact for the light.
+  bool tilted = false;
+  if (!this->LastRenderWasDirect && !this->ResliceObliqueViews && blend == slitlight::Blend::Composite)
+  {
+    bool offPlane = false;
+    const slitlight::Light l = light ? slitlight::PlaneLight(frame, light, offPlane) : slitlight::Headlight();
+    tilted = !this->Shadows || (!l.positional && l.direction.y >= std::abs(l.direction.x));
+    this->LastRenderWasDirect = tilted;
+  }
   if (!this->LastRenderWasDirect)
   {
     // The paper's remedy for other views: rotate the volume first.
@@ -414,7 +424,14 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
     volume = &impl.resliced;
     slitlight::PlaneView(frame, volume->indexToWorld, volume->dims, step, view);
   }
-  if (!perspective && this->PlaneSampling == SLICE_PLANES)
+  if (tilted && this->PlaneSampling == SLICE_PLANES)
+  {
+    // No slices to follow: a grid at the data's resolution.
+    grid = slitlight::UniformGrid(width, height, std::max(imageStep, minSpacing / pixels.du));
+    frame = slitlight::GridFrame(pixels, grid);
+    slitlight::PlaneView(frame, volume->indexToWorld, volume->dims, step, view);
+  }
+  else if (!perspective && this->PlaneSampling == SLICE_PLANES)
   {
     // The paper's one plane per slice, one column per voxel.
     slitlight::View pixelView;
@@ -483,6 +500,7 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
   kernel.view = view;
   kernel.view.persp = persp;
   kernel.view.persp.enabled = perspective;
+  kernel.view.tilted = tilted;
   if (depth)
   {
     // The depth at each computed pixel's centre (the nearest pixel's).
@@ -738,7 +756,10 @@ void vtkSlitLightVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
 
 void vtkSlitLightVolumeMapper::SetPreset(int preset)
 {
-  // Chosen from bench/accuracy.py's measurements (docs/accuracy.md).
+  // Chosen from bench/accuracy.py's measurements (docs/accuracy.md). No
+  // preset reslices oblique views where it need not: sampling the tilted
+  // planes in place matched the planar image at a 0.001 degree tilt to RMS
+  // 2.6e-4, the resliced one differed by 0.04 (the second interpolation).
   struct Values
   {
     double samplesPerVoxel;
@@ -747,12 +768,13 @@ void vtkSlitLightVolumeMapper::SetPreset(int preset)
     int table;
     double lightRays;
     int precision;
+    int reslice;
   };
   static const Values presets[] = {
-    { 0.5, SLICE_PLANES, 1.0, 0.02, 1024, 1.0, 0 },    // fast
-    { 1.0, SLICE_PLANES, 1.0, 0.002, 4096, 1.0, 0 },   // balanced
-    { 2.0, PIXEL_PLANES, 1.0, 0.0005, 16384, 1.0, 0 }, // accurate
-    { 8.0, PIXEL_PLANES, 1.0, 0.0, 65536, 0.25, 1 },   // reference
+    { 0.5, SLICE_PLANES, 1.0, 0.02, 1024, 1.0, 0, 0 },    // fast
+    { 1.0, SLICE_PLANES, 1.0, 0.002, 4096, 1.0, 0, 0 },   // balanced
+    { 2.0, PIXEL_PLANES, 1.0, 0.0005, 16384, 1.0, 0, 0 }, // accurate
+    { 8.0, PIXEL_PLANES, 1.0, 0.0, 65536, 0.25, 1, 0 },   // reference
   };
   if (preset < PRESET_FAST || preset > PRESET_REFERENCE)
   {
@@ -770,6 +792,7 @@ void vtkSlitLightVolumeMapper::SetPreset(int preset)
   this->SetLightRaySpacing(v.lightRays);
   this->SetGradientEstimator(CENTRAL_DIFFERENCES);
   this->SetDoublePrecision(v.precision);
+  this->SetResliceObliqueViews(v.reslice);
   if (preset == PRESET_REFERENCE)
   {
     this->SetAutoAdjustSampleDistances(0);
@@ -790,6 +813,7 @@ void vtkSlitLightVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "LightRaySpacing: " << this->LightRaySpacing << "\n";
   os << indent << "DoublePrecision: " << this->DoublePrecision << "\n";
   os << indent << "EmptySpaceSkipping: " << this->EmptySpaceSkipping << "\n";
+  os << indent << "ResliceObliqueViews: " << this->ResliceObliqueViews << "\n";
   os << indent << "DensityWindow: " << this->DensityWindow[0] << ", " << this->DensityWindow[1]
      << "\n";
   os << indent << "ScatteringFunction: " << this->ScatteringFunction << "\n";

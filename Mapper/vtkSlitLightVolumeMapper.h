@@ -201,6 +201,21 @@ public:
   vtkBooleanMacro(EmptySpaceSkipping, vtkTypeBool);
   ///@}
 
+  ///@{
+  /**
+   * Oblique views (the slice planes are not the volume's): resample the
+   * volume into the camera's frame with vtkImageReslice first (on, the
+   * default: the paper's remedy, reused while the orientation stands), or
+   * sample the tilted planes in place with trilinear interpolation (off:
+   * no resampling per new orientation). Off applies to composite rendering
+   * with shadows off or a directional light within 45 degrees of the view
+   * (one front-to-back pass); other lights and blend modes are resliced.
+   */
+  vtkSetClampMacro(ResliceObliqueViews, vtkTypeBool, 0, 1);
+  vtkGetMacro(ResliceObliqueViews, vtkTypeBool);
+  vtkBooleanMacro(ResliceObliqueViews, vtkTypeBool);
+  ///@}
+
   /// Speed-and-accuracy presets (docs/accuracy.md gives their time and error).
   enum PresetType
   {
@@ -214,7 +229,9 @@ public:
    * Sets SampleDistance (0), SamplesPerVoxel, PlaneSampling,
    * ImageSampleDistance (and its minimum), TerminationThreshold,
    * LookupTableSize, LightRaySpacing, GradientEstimator (central
-   * differences) and DoublePrecision to a preset.
+   * differences), DoublePrecision and ResliceObliqueViews (off: in place
+   * is faster and, without a second interpolation, closer to the data) to a
+   * preset.
    * REFERENCE is the converged reference the presets are measured against
    * (it also turns AutoAdjustSampleDistances off, so that interaction never
    * coarsens it). Interpolation stays the volume property's.
@@ -334,6 +351,7 @@ protected:
   double LightRaySpacing = 1.0;
   vtkTypeBool DoublePrecision = 0;
   vtkTypeBool EmptySpaceSkipping = 1;
+  vtkTypeBool ResliceObliqueViews = 1;
   double DensityWindow[2] = { 0.0, 0.0 };
   vtkPiecewiseFunction* ScatteringFunction = nullptr;
   int NumberOfThreads = 0;
