@@ -14,6 +14,7 @@ import os
 import sys
 import warnings
 
+from .quality import PRESETS, apply_preset
 from .reading import VolumeWarning, best_error, caught_messages, warnings_of
 
 PROG = "slitlight"
@@ -147,6 +148,10 @@ def build_parser():
                         "(default: the mapper's, 0.002)")
     render.add_argument("--sample-distance", type=_non_negative, default=0.0, metavar="D",
                         help="step along the view rays in world units (default 0: the smallest spacing)")
+    render.add_argument("--preset", choices=tuple(PRESETS), default=None,
+                        help="speed-and-accuracy preset (vtkSlitLightVolumeMapper.SetPreset; "
+                        "docs/accuracy.md gives each one's time and error); default: the mapper's "
+                        "own defaults. --sample-distance and --termination, when given, override it")
     render.add_argument("--threads", type=_threads, default=0, metavar="N",
                         help="threads (default 0: automatic)")
     render.set_defaults(func=render_command)
@@ -195,15 +200,10 @@ def default_light_direction(cam, degrees=DEFAULT_LIGHT_DEGREES):
     return tuple(math.cos(a) * dop[i] + math.sin(a) * right[i] for i in range(3))
 
 
-def render_command(args):
+def build_scene(args):
+    """(renderer, render window, volume, mapper) set up as the render command's
+    options say; the window keeps the renderer alive and is never shown."""
     from . import scenes
-
-    out = args.output
-    folder = os.path.dirname(os.path.abspath(out))
-    if not os.path.isdir(folder):
-        raise CliError(f"cannot write {out}: no such folder {folder}")
-    if os.path.isdir(out):
-        raise CliError(f"cannot write {out}: it is a folder")
 
     if args.input is None:
         image = scenes.phantom()
@@ -233,11 +233,27 @@ def render_command(args):
     vol, mapper = scenes.volume_actor(image, prop, scattering)
     mapper.SetDensityWindow(*window)
     mapper.SetShadows(1 if args.shadows else 0)
-    mapper.SetSampleDistance(args.sample_distance)
+    if args.preset is not None:
+        apply_preset(mapper, args.preset)
+    mapper.SetSampleDistance(args.sample_distance)  # 0, the default, keeps the preset's step
     if args.termination is not None:
         mapper.SetTerminationThreshold(args.termination)
     mapper.SetNumberOfThreads(args.threads)
+    return ren, win, vol, mapper
 
+
+def render_command(args):
+    from . import scenes
+
+    out = args.output
+    folder = os.path.dirname(os.path.abspath(out))
+    if not os.path.isdir(folder):
+        raise CliError(f"cannot write {out}: no such folder {folder}")
+    if os.path.isdir(out):
+        raise CliError(f"cannot write {out}: it is a folder")
+
+    ren, win, vol, mapper = build_scene(args)
+    width, height = args.size
     with caught_messages(mapper) as messages:
         result = mapper.RenderToImage(ren, vol)
     if result is None:

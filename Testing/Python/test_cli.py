@@ -151,11 +151,35 @@ def test_default_light_comes_from_the_front_left(tmp_path):
     ("--window", "1500", "2500"),
     ("--sample-distance", "1"),
     ("--termination", "0.5"),
+    ("--preset", "fast"),
 ], ids=lambda o: " ".join(o))
 def test_option_changes_the_picture(tmp_path, options):
     base = render(tmp_path, "base.png")
     changed = render(tmp_path, "changed.png", *options)
     assert np.abs(changed - base).mean() > 1.0, f"{' '.join(options)} made no difference"
+
+
+@pytest.mark.parametrize("options, preset, termination", [
+    (("--preset", "fast"), "SetPresetToFast", None),
+    (("--preset", "balanced"), "SetPresetToBalanced", None),
+    (("--preset", "accurate"), "SetPresetToAccurate", None),
+    (("--preset", "reference"), "SetPresetToReference", None),
+    (("--preset", "fast", "--termination", "0.5"), "SetPresetToFast", 0.5),  # an option given wins
+], ids=lambda o: " ".join(o) if isinstance(o, tuple) else None)
+def test_preset_is_the_mappers_preset(tmp_path, options, preset, termination):
+    """--preset P gives, to the 8-bit level, the picture of the same scene
+    rendered in Python with the mapper's own SetPresetToP()."""
+    from slitlight import cli, scenes
+
+    png = render(tmp_path, "preset.png", *options)
+    args = cli.build_parser().parse_args(["render", "-o", str(tmp_path / "unused.png"), "--size", *SMALL])
+    ren, win, vol, mapper = cli.build_scene(args)
+    getattr(mapper, preset)()
+    if termination is not None:
+        mapper.SetTerminationThreshold(termination)
+    expected = scenes.to_rgb8(scenes.image_to_numpy(mapper.RenderToImage(ren, vol)))[::-1]
+    assert np.array_equal(png, expected.astype(float)), \
+        f"{' '.join(options)}: {np.abs(png - expected).max():.0f} levels from {preset}()"
 
 
 def test_shading_off_is_darker_without_phong(tmp_path):
@@ -341,6 +365,8 @@ def test_unknown_format(tmp_path):
     ("--light-direction", "0", "0", "0"),
     ("--light-position", "1", "2", "3", "--light-direction", "1", "0", "0"),
     ("--light-intensity", "-1"),
+    ("--preset", "slow"),
+    ("--preset",),
 ], ids=lambda o: " ".join(o))
 def test_bad_option_values(tmp_path, options):
     # the last --size wins, so a bad one in options is the one used

@@ -52,6 +52,13 @@ def test_defaults(mapper):
     assert mapper.GetScatteringFunction() is None
     assert mapper.GetNumberOfThreads() == 0
     assert mapper.GetLastRenderTime() == 0.0
+    assert mapper.GetSamplesPerVoxel() == 1.0
+    assert mapper.GetPlaneSampling() == mapper.PIXEL_PLANES
+    assert mapper.GetGradientEstimator() == mapper.CENTRAL_DIFFERENCES
+    assert mapper.GetLightRaySpacing() == 1.0
+    assert mapper.GetDoublePrecision() == 0
+    assert mapper.GetEmptySpaceSkipping() == 1
+    assert mapper.GetAutoAdjustSampleDistances() == 1
 
 
 @pytest.mark.parametrize("name, value", [
@@ -60,6 +67,12 @@ def test_defaults(mapper):
     ("TerminationThreshold", 0.01),
     ("LookupTableSize", 256),
     ("NumberOfThreads", 3),
+    ("SamplesPerVoxel", 2.5),
+    ("PlaneSampling", 1),
+    ("GradientEstimator", 1),
+    ("LightRaySpacing", 0.5),
+    ("DoublePrecision", 1),
+    ("EmptySpaceSkipping", 0),
 ])
 def test_setter_getter_round_trip(mapper, name, value):
     getattr(mapper, "Set" + name)(value)
@@ -71,6 +84,91 @@ def test_shadows_boolean_macros(mapper):
     assert mapper.GetShadows() == 0
     mapper.ShadowsOn()
     assert mapper.GetShadows() == 1
+
+
+def test_knob_convenience_methods(mapper):
+    mapper.SetPlaneSamplingToSlices()
+    assert mapper.GetPlaneSampling() == mapper.SLICE_PLANES == 1
+    mapper.SetPlaneSamplingToPixels()
+    assert mapper.GetPlaneSampling() == mapper.PIXEL_PLANES == 0
+    mapper.SetGradientEstimatorToSobel()
+    assert mapper.GetGradientEstimator() == mapper.SOBEL == 1
+    mapper.SetGradientEstimatorToCentralDifferences()
+    assert mapper.GetGradientEstimator() == mapper.CENTRAL_DIFFERENCES == 0
+    mapper.DoublePrecisionOn()
+    assert mapper.GetDoublePrecision() == 1
+    mapper.DoublePrecisionOff()
+    assert mapper.GetDoublePrecision() == 0
+    mapper.EmptySpaceSkippingOff()
+    assert mapper.GetEmptySpaceSkipping() == 0
+    mapper.EmptySpaceSkippingOn()
+    assert mapper.GetEmptySpaceSkipping() == 1
+
+
+#: What SetPreset sets (Mapper/vtkSlitLightVolumeMapper.cxx, docs/accuracy.md):
+#: samples per voxel, plane sampling, image sample distance, termination,
+#: table size, light-ray spacing, double precision.
+PRESET_VALUES = {
+    "Fast": (0.5, 1, 1.0, 0.02, 1024, 1.0, 0),
+    "Balanced": (1.0, 1, 1.0, 0.002, 4096, 1.0, 0),
+    "Accurate": (2.0, 0, 1.0, 0.0005, 16384, 1.0, 0),
+    "Reference": (8.0, 0, 1.0, 0.0, 65536, 0.25, 1),
+}
+
+
+def preset_settings(mapper):
+    return (mapper.GetSamplesPerVoxel(), mapper.GetPlaneSampling(), mapper.GetImageSampleDistance(),
+            mapper.GetTerminationThreshold(), mapper.GetLookupTableSize(), mapper.GetLightRaySpacing(),
+            mapper.GetDoublePrecision())
+
+
+def scramble(mapper):
+    """Settings that no preset has, so that a preset must set every one."""
+    mapper.SetSampleDistance(0.7)
+    mapper.SetSamplesPerVoxel(3.0)
+    mapper.SetPlaneSampling(1)
+    mapper.SetImageSampleDistance(3.0)
+    mapper.SetMinimumImageSampleDistance(3.0)
+    mapper.SetTerminationThreshold(0.3)
+    mapper.SetLookupTableSize(300)
+    mapper.SetLightRaySpacing(3.0)
+    mapper.SetGradientEstimatorToSobel()
+    mapper.SetDoublePrecision(0)
+
+
+@pytest.mark.parametrize("name", list(PRESET_VALUES))
+def test_set_preset_sets_every_knob(name):
+    from slitlight import vtkSlitLightVolumeMapper
+    from slitlight.quality import PRESETS, apply_preset
+
+    value = getattr(vtkSlitLightVolumeMapper, "PRESET_" + name.upper())
+    assert PRESETS[name.lower()] == value
+    by_method, by_value, by_name = (vtkSlitLightVolumeMapper() for _ in range(3))
+    for m in (by_method, by_value, by_name):
+        scramble(m)
+    getattr(by_method, "SetPresetTo" + name)()
+    by_value.SetPreset(value)
+    apply_preset(by_name, name.upper())
+    for m in (by_method, by_value, by_name):
+        assert preset_settings(m) == pytest.approx(PRESET_VALUES[name])
+        assert m.GetSampleDistance() == 0.0
+        assert m.GetMinimumImageSampleDistance() == m.GetImageSampleDistance()
+        assert m.GetGradientEstimator() == m.CENTRAL_DIFFERENCES
+        # only the reference turns level of detail off, so that interaction never coarsens it
+        assert m.GetAutoAdjustSampleDistances() == (0 if name == "Reference" else 1)
+
+
+def test_unknown_preset_is_refused_and_changes_nothing(mapper):
+    from slitlight.quality import apply_preset
+
+    mapper.SetPresetToBalanced()
+    before = preset_settings(mapper)
+    errors = Messages(mapper)
+    mapper.SetPreset(7)
+    assert len(errors.texts) == 1 and "preset" in errors.texts[0].lower()
+    assert preset_settings(mapper) == before
+    with pytest.raises(ValueError, match="unknown preset"):
+        apply_preset(mapper, "slow")
 
 
 def test_density_window_round_trip(mapper):
@@ -97,6 +195,15 @@ def test_scattering_function_round_trip(mapper):
     ("SampleDistance", -1.0, 0.0),
     ("NumberOfThreads", -4, 0),
     ("NumberOfThreads", 5000, 1024),
+    ("SamplesPerVoxel", 0.0, 0.01),
+    ("SamplesPerVoxel", 1e6, 1024.0),
+    ("PlaneSampling", -1, 0),
+    ("PlaneSampling", 2, 1),
+    ("GradientEstimator", 5, 1),
+    ("LightRaySpacing", 0.0, 0.0625),
+    ("LightRaySpacing", 100.0, 16.0),
+    ("DoublePrecision", 3, 1),
+    ("EmptySpaceSkipping", -2, 0),
 ])
 def test_setters_clamp(mapper, name, value, clamped):
     getattr(mapper, "Set" + name)(value)
@@ -110,8 +217,22 @@ def test_print_self_shows_the_settings(mapper):
     assert text.startswith("vtkSlitLightVolumeMapper")
     assert "Shadows: Off" in text
     assert "LookupTableSize: 300" in text
-    for name in ("SampleDistance", "TerminationThreshold", "DensityWindow", "NumberOfThreads"):
+    for name in ("SampleDistance", "TerminationThreshold", "DensityWindow", "NumberOfThreads",
+                 "AutoAdjustSampleDistances", "ImageSampleDistance"):
         assert name in text
+
+
+def test_print_self_shows_the_speed_and_accuracy_knobs(mapper):
+    mapper.SetSamplesPerVoxel(2.5)
+    mapper.SetPlaneSamplingToSlices()
+    mapper.SetGradientEstimatorToSobel()
+    mapper.SetLightRaySpacing(0.5)
+    mapper.DoublePrecisionOn()
+    mapper.EmptySpaceSkippingOff()
+    text = str(mapper)
+    for line in ("SamplesPerVoxel: 2.5", "PlaneSampling: slices", "GradientEstimator: Sobel",
+                 "LightRaySpacing: 0.5", "DoublePrecision: 1", "EmptySpaceSkipping: 0"):
+        assert line in text, f"PrintSelf lacks {line!r}"
 
 
 def test_render_without_input_returns_none_and_reports(mapper):
