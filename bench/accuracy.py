@@ -200,7 +200,7 @@ def main(argv=None):
 
     from slitlight.quality import image_error
 
-    lines = machine_lines(args.threads) + [f"image {args.size}x{args.size}, azimuth {args.azimuth:g} degrees", ""]
+    lines = machine_lines(args.threads, "scenes " + ",".join(sorted(args.scenes)) + "; ") + [f"image {args.size}x{args.size}, azimuth {args.azimuth:g} degrees", ""]
     for line in lines:
         print(line, flush=True)
     table = [HEAD, RULE]

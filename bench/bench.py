@@ -144,7 +144,8 @@ def git_revision():
         return "unknown"
 
 
-def machine_lines(args):
+def machine_lines(threads, settings=""):
+    """The header lines of a bench run; settings ("...; ") goes before the load average."""
     from vtkmodules.vtkCommonCore import vtkSMPTools, vtkVersion
 
     try:
@@ -158,9 +159,18 @@ def machine_lines(args):
         f"machine: nproc {usable} (cpu_count {os.cpu_count()}), CPU {cpu_model()}",
         f"VTK {vtkVersion.GetVTKVersion()}, vtkSMPTools backend {vtkSMPTools.GetBackend()}, "
         f"Python {platform.python_version()}, source {git_revision()}",
-        f"threads: {args.threads if args.threads > 0 else 'each mapper default'}; slit-light preset "
-        f"{args.preset}; sections {','.join(args.sections)}; load average at start: {load}",
-    ]
+        f"threads: {threads if threads > 0 else 'each mapper default'}; {settings}load average at start: {load}",
+    ] + busy_note()
+
+
+def busy_note():
+    """[a note that timings are inflated] when the 1-minute load is over half the cores, else []."""
+    busy = os.getloadavg()[0]
+    usable = usable_cores()
+    if busy > 0.5 * usable:
+        return [f"note: the machine is busy (1-minute load {busy:.2f} on {usable} cores): "
+                "timings are inflated and noisy"]
+    return []
 
 
 
@@ -776,12 +786,7 @@ def main(argv=None):
     def log(line):
         print(line, flush=True)
 
-    head = machine_lines(args)
-    busy = os.getloadavg()[0]
-    usable = usable_cores()
-    if busy > 0.5 * usable:
-        head.append(f"note: the machine is busy (1-minute load {busy:.2f} on {usable} cores): "
-                    "timings are inflated and noisy")
+    head = machine_lines(args.threads, f"slit-light preset {args.preset}; sections {','.join(args.sections)}; ")
     for line in head:
         log(line)
     log("")

@@ -9,6 +9,7 @@ import pytest
 SOURCE_DIR = os.environ.get("SLITLIGHT_SOURCE_DIR") or os.path.normpath(
     os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir, os.pardir))
 BENCH = os.path.join(SOURCE_DIR, "bench", "bench.py")
+ACCURACY = os.path.join(SOURCE_DIR, "bench", "accuracy.py")
 
 
 def load_bench():
@@ -43,8 +44,8 @@ def section(found, prefix):
     return rows
 
 
-def run_bench(args, env=None):
-    proc = subprocess.run([sys.executable, BENCH] + args, capture_output=True, text=True, timeout=600,
+def run_bench(args, env=None, script=BENCH):
+    proc = subprocess.run([sys.executable, script] + args, capture_output=True, text=True, timeout=600,
                           env=env if env is not None else dict(os.environ))
     assert proc.returncode == 0, f"bench failed ({proc.returncode}):\n{proc.stdout}\n{proc.stderr}"
     return proc.stdout
@@ -115,3 +116,19 @@ def test_bench_headless_sections():
     text = run_bench(["--quick", "--sections", "terms", "--azimuths", "0"], env=env)
     found = tables(text)
     assert len(section(found, "terms")) == 8 and not any(t.startswith("speed") for t in found)
+
+
+def test_accuracy_quick(tmp_path):
+    """bench/accuracy.py --quick (slit-light only, no display needed): the header,
+    one row per preset and knob setting, and the convergence notes."""
+    out_md = tmp_path / "accuracy.md"
+    text = run_bench(["--quick", "--output", str(out_md)], script=ACCURACY)
+    assert "command:" in text and "machine: nproc" in text and "scenes phantom" in text
+    rows = [[c.strip() for c in line.strip().strip("|").split("|")]
+            for line in out_md.read_text().splitlines() if line.startswith("| phantom")]
+    presets = {r[2]: float(r[4]) for r in rows if r[1] == "preset"}
+    assert set(presets) == {"fast", "balanced", "accurate"}, rows
+    assert len({(r[1], r[2]) for r in rows}) > 25
+    for r in rows:
+        assert float(r[3]) >= 0 and float(r[4]) >= 0, r
+    assert "halving its step" in text and "observed order" in text
