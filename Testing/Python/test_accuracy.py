@@ -1,0 +1,151 @@
+"""The accuracy of the speed-and-accuracy knobs and presets against the
+REFERENCE preset (docs/accuracy.md), on a small scene: the head phantom
+48^3 (1 world unit per voxel) into 96x96, azimuth 10 degrees, the paper's
+soft-tissue transfer functions, shading and shadows on, the headlight.
+
+Errors are slitlight.quality.image_error's, in display terms (full scale 1).
+The bounds were measured on this scene (values in the comments; the
+measurements are deterministic: the image is the same bit for bit for any
+number of threads) and carry a margin of about 1.5x.
+"""
+import math
+
+import numpy as np
+import pytest
+
+from slitlight import scenes
+from slitlight.quality import image_error
+
+SIZE = 96
+AZIMUTH = 10.0
+
+
+class Scene:
+    """The phantom, the paper's property and a renderer; renders with a preset and settings."""
+
+    def __init__(self, elevation=0.0, light=None):
+        n = 48
+        self.image = scenes.phantom((n, n, n), (1.0, 1.0, 1.0))
+        self.prop, _ = scenes.paper_property(scenes.PHANTOM_SOFT_TISSUE, shade=True)
+        self.ren, self.win = scenes.make_renderer(SIZE, SIZE)
+        self.vol, self.mapper = scenes.volume_actor(self.image, self.prop)
+        self.ren.AddVolume(self.vol)
+        cam = scenes.look_at_volume(self.ren, self.image, azimuth=AZIMUTH, elevation=elevation)
+        if light is not None:
+            # A positional light (ahead, right) volume widths (n units) from the
+            # centre, towards the camera and to its right.
+            fp = np.array(cam.GetFocalPoint())
+            dop = fp - np.array(cam.GetPosition())
+            dop /= np.linalg.norm(dop)
+            right = np.cross(dop, cam.GetViewUp())
+            scenes.add_light(self.ren, position=tuple(fp + n * (-light[0] * dop + light[1] * right)))
+
+    def render(self, preset, **settings):
+        """The float RGBA image with SetPreset(preset), then Set<name>(value) for each setting."""
+        m = self.mapper
+        m.SetPreset(preset)
+        m.SetShadows(1)
+        m.SetAutoAdjustSampleDistances(0)
+        for name, value in settings.items():
+            getattr(m, "Set" + name)(value)
+        out = m.RenderToImage(self.ren, self.vol)
+        assert out is not None
+        img = scenes.image_to_numpy(out)
+        assert np.isfinite(img).all()
+        return img
+
+
+@pytest.fixture(scope="module")
+def scene():
+    return Scene()
+
+
+@pytest.fixture(scope="module")
+def reference(scene):
+    return scene.render(scene.mapper.PRESET_REFERENCE)
+
+
+def rms(image, ref):
+    return image_error(image, ref)["rms"]
+
+
+def test_the_reference_is_lit(reference):
+    # a guard for the others: a black reference would make every error 0
+    rgb = np.clip(reference[..., :3], 0.0, 1.0)
+    assert (rgb.max(axis=2) > 0.05).mean() > 0.2
+    assert 0.05 < rgb.mean() < 0.8
+
+
+def test_the_reference_has_converged(scene, reference):
+    # Measured: RMS 2.2e-05 between 8 and 16 samples per voxel (limit 1/4096 = 2.4e-04).
+    finer = scene.render(scene.mapper.PRESET_REFERENCE, SamplesPerVoxel=16.0)
+    assert rms(finer, reference) < 1.0 / 4096
+
+
+# Measured RMS against the reference, everything else at the reference's
+# settings, at 0.5, 1, 2, 4 samples per voxel: 9.0e-03, 1.0e-03, 2.3e-04,
+# 5.9e-05; observed orders (log2 of successive ratios) 3.1, 2.1, 2.0. The
+# bound is 1.5, three quarters of the smallest (first order would fail it).
+SAMPLES = (0.5, 1.0, 2.0, 4.0)
+MIN_ORDER = 1.5
+
+
+def test_error_falls_as_the_step_is_refined(scene, reference):
+    errors = [rms(scene.render(scene.mapper.PRESET_REFERENCE, SamplesPerVoxel=n), reference) for n in SAMPLES]
+    orders = [math.log2(errors[i] / errors[i + 1]) for i in range(len(errors) - 1)]
+    assert all(errors[i + 1] < errors[i] for i in range(len(errors) - 1)), errors
+    assert min(orders) >= MIN_ORDER, f"errors {errors}, orders {orders}"
+
+
+# Measured RMS against the reference: fast 3.58e-02, balanced 3.45e-02,
+# accurate 2.3e-04; the bounds are 1.5x those. Fast and Balanced are close
+# here: both use slice planes, whose bilinear resampling of the image (a
+# voxel covers two pixels) dominates their error on this small scene.
+PRESET_BOUNDS = {"FAST": 5.4e-02, "BALANCED": 5.2e-02, "ACCURATE": 3.5e-04}
+
+
+def test_each_preset_is_within_its_bound_and_they_are_ordered(scene, reference):
+    errors = {}
+    for name, bound in PRESET_BOUNDS.items():
+        errors[name] = rms(scene.render(getattr(scene.mapper, "PRESET_" + name)), reference)
+        assert errors[name] <= bound, f"{name}: RMS {errors[name]:.2e} over its bound {bound:.2e}"
+    assert errors["FAST"] >= errors["BALANCED"] >= errors["ACCURATE"], errors
+
+
+@pytest.mark.parametrize("view", [
+    pytest.param({}, id="headlight"),
+    # in front, within 45 degrees of every view ray: one front-to-back pass, which skips blocks
+    pytest.param({"light": (3.0, 0.5)}, id="positional-light-in-front"),
+    # beside: the general traversal (the light swept over the plane first), which
+    # skips per sample, not per block; it must stay exact too
+    pytest.param({"light": (0.2, 1.5)}, id="positional-light-beside"),
+    pytest.param({"nearest": True}, id="nearest-interpolation"),
+    pytest.param({"elevation": 25.0}, id="elevated-resliced"),
+])
+def test_empty_space_skipping_is_exact(view):
+    view = dict(view)
+    nearest = view.pop("nearest", False)
+    sc = Scene(**view)
+    if nearest:
+        sc.prop.SetInterpolationTypeToNearest()
+    balanced = sc.mapper.PRESET_BALANCED
+    on = sc.render(balanced, EmptySpaceSkipping=1)
+    assert sc.mapper.GetLastRenderWasDirect() == ("elevation" not in view)
+    off = sc.render(balanced, EmptySpaceSkipping=0)
+    assert np.array_equal(on, off), f"{np.abs(on - off).max():.3g} apart"
+    assert (on[..., :3].max(axis=2) > 0.05).mean() > 0.2  # something to skip around
+
+
+def test_double_precision_changes_balanced_very_little(scene):
+    # Measured: RMS 1.7e-08 between float and double accumulation at Balanced.
+    balanced = scene.mapper.PRESET_BALANCED
+    single = scene.render(balanced, DoublePrecision=0)
+    double = scene.render(balanced, DoublePrecision=1)
+    assert 0.0 < rms(single, double) < 1e-5  # > 0: the knob is wired to the kernel
+
+
+def test_the_reference_keeps_its_sample_distances(scene):
+    m = scene.mapper
+    m.SetAutoAdjustSampleDistances(1)
+    m.SetPresetToReference()
+    assert m.GetAutoAdjustSampleDistances() == 0
