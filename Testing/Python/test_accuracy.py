@@ -120,18 +120,23 @@ def test_each_preset_is_within_its_bound_and_they_are_ordered(scene, reference):
     # skips per sample, not per block; it must stay exact too
     pytest.param({"light": (0.2, 1.5)}, id="positional-light-beside"),
     pytest.param({"nearest": True}, id="nearest-interpolation"),
-    pytest.param({"elevation": 25.0}, id="elevated-resliced"),
+    pytest.param({"elevation": 25.0}, id="elevated-in-place"),
+    pytest.param({"elevation": 25.0, "reslice": True}, id="elevated-resliced"),
+    pytest.param({"elevation": 25.0, "light": (3.0, 0.5)}, id="elevated-positional-light-resliced"),
 ])
 def test_empty_space_skipping_is_exact(view):
     view = dict(view)
     nearest = view.pop("nearest", False)
+    reslice = 1 if view.pop("reslice", False) else 0
     sc = Scene(**view)
     if nearest:
         sc.prop.SetInterpolationTypeToNearest()
     balanced = sc.mapper.PRESET_BALANCED
-    on = sc.render(balanced, EmptySpaceSkipping=1)
-    assert sc.mapper.GetLastRenderWasDirect() == ("elevation" not in view)
-    off = sc.render(balanced, EmptySpaceSkipping=0)
+    on = sc.render(balanced, EmptySpaceSkipping=1, ResliceObliqueViews=reslice)
+    # Oblique views are resliced when asked, or when the light needs more than one pass.
+    resliced = "elevation" in view and (reslice or "light" in view)
+    assert sc.mapper.GetLastRenderWasDirect() == (not resliced)
+    off = sc.render(balanced, EmptySpaceSkipping=0, ResliceObliqueViews=reslice)
     assert np.array_equal(on, off), f"{np.abs(on - off).max():.3g} apart"
     assert (on[..., :3].max(axis=2) > 0.05).mean() > 0.2  # something to skip around
 
@@ -149,3 +154,22 @@ def test_the_reference_keeps_its_sample_distances(scene):
     m.SetAutoAdjustSampleDistances(1)
     m.SetPresetToReference()
     assert m.GetAutoAdjustSampleDistances() == 0
+
+
+def test_tilted_planes_in_place_match_the_planar_image():
+    # A 0.001 degree elevation makes the planes oblique (no longer slices):
+    # sampled in place (trilinear) the image must stay the planar one; the
+    # resliced volume is interpolated twice and drifts further (measured on
+    # CThead 128: RMS 2.6e-4 in place, 0.04 resliced).
+    planar = Scene(elevation=0.0)
+    tilted = Scene(elevation=0.001)
+    accurate = planar.mapper.PRESET_ACCURATE
+    ref = planar.render(accurate)
+    assert planar.mapper.GetLastRenderWasDirect()
+    in_place = tilted.render(accurate, ResliceObliqueViews=0)
+    assert tilted.mapper.GetLastRenderWasDirect()  # in place: not resliced
+    resliced = tilted.render(accurate, ResliceObliqueViews=1)
+    assert not tilted.mapper.GetLastRenderWasDirect()
+    e_in_place, e_resliced = rms(in_place, ref), rms(resliced, ref)
+    assert e_in_place < 1e-3, e_in_place
+    assert e_in_place < 0.5 * e_resliced, (e_in_place, e_resliced)

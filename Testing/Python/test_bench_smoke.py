@@ -82,8 +82,12 @@ def test_bench_quick(tmp_path):
         resliced, frames = (int(x) for x in r["frames resliced"].split("/"))
         if "elevation 0" in r["view"]:
             assert resliced == 0 and not r["slit-light again, reslice reused (s/frame)"], r
-        else:
+        elif resliced:
+            # Resliced frames (ResliceObliqueViews on) are timed again with the reslice reused.
             assert resliced == frames and float(r["slit-light again, reslice reused (s/frame)"]) > 0, r
+        else:
+            # The presets sample oblique planes in place: nothing to reuse.
+            assert not r["slit-light again, reslice reused (s/frame)"], r
         # the same camera: the two images cover nearly the same pixels
         assert float(r["same-view IoU"]) > 0.8, r
 
