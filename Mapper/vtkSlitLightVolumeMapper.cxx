@@ -542,7 +542,7 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
   rows.rgba = fullSize ? rgba->GetPointer(0) : impl.coarse.data();
   std::fill(rows.rgba, rows.rgba + 4 * static_cast<size_t>(cw) * ch, 0.0f);
   this->InvokeEvent(vtkCommand::StartEvent, nullptr);
-  const int chunks = std::min(ch, 16);
+  const int chunks = std::min(ch, 8); // few barriers: rows differ in cost
   vtkRenderWindow* renWin = ren->GetRenderWindow();
   this->LastRenderAborted = false;
   for (int c = 0; c < chunks && !this->LastRenderAborted; ++c)
