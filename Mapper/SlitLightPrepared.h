@@ -30,6 +30,16 @@ struct Prepared
 template <typename Fn>
 void ParallelFor(int threads, vtkIdType first, vtkIdType last, vtkIdType grain, Fn&& fn)
 {
+  if (threads == 1)
+  {
+    // VTK 9.1's TBB backend kept using every core inside LocalScope(1)
+    // (measured: CPU time twice the wall time): one thread is this one.
+    if (first < last)
+    {
+      fn(first, last);
+    }
+    return;
+  }
   auto run = [&]() { vtkSMPTools::For(first, last, grain, fn); };
   if (threads > 0)
   {

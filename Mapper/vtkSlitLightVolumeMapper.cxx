@@ -68,8 +68,11 @@ struct vtkSlitLightVolumeMapper::Internals
   double windowUsed[2] = { 0.0, 0.0 };
   bool gradientsWanted = false;
   slitlight::Tables tables;
+  std::array<double, 8> tablesKey{}; // what the tables were built from
+  vtkVolumeProperty* tablesProperty = nullptr;
   slitlight::FrameTables frameTables;
   std::vector<unsigned char> occupied; // per block: not empty under the current tables
+  vtkNew<vtkFloatArray> rgba;          // the output image's pixels
   std::vector<unsigned char> texture; // what Render() draws
   std::vector<float> coarse;          // the computed pixels at an image sample distance > 1
   std::vector<float> depth;           // the depth buffer at the computed pixels
@@ -468,9 +471,21 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
     slitlight::ComputeGradients(*volume, sobel, this->NumberOfThreads);
   }
 
-  slitlight::BuildTables(
-    property, this->ScatteringFunction, window[0], window[1], this->LookupTableSize, step,
-    this->Shadows != 0, impl.tables);
+  // The tables change only with the property (its transfer functions
+  // included in its MTime), the scattering function, the window, the step,
+  // the table size and shadows.
+  const std::array<double, 8> tablesKey = { static_cast<double>(property->GetMTime()),
+    this->ScatteringFunction ? static_cast<double>(this->ScatteringFunction->GetMTime()) : -1.0,
+    window[0], window[1], step, static_cast<double>(this->LookupTableSize),
+    static_cast<double>(this->Shadows != 0),
+    static_cast<double>(reinterpret_cast<uintptr_t>(this->ScatteringFunction)) };
+  if (tablesKey != impl.tablesKey || impl.tablesProperty != property)
+  {
+    slitlight::BuildTables(property, this->ScatteringFunction, window[0], window[1],
+      this->LookupTableSize, step, this->Shadows != 0, impl.tables);
+    impl.tablesKey = tablesKey;
+    impl.tablesProperty = property;
+  }
 
   slitlight::Volume kv;
   if (!this->SetUpRegion(&sampleToPhysical->Element[0][0], volume->toSource, kv.region))
@@ -527,10 +542,12 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
   // The image: one float RGBA array, row 0 at the bottom.
   this->Image->Initialize();
   this->Image->SetDimensions(width, height, 1);
-  vtkNew<vtkFloatArray> rgba;
+  // (the same array from frame to frame: no allocation per frame)
+  vtkFloatArray* rgba = impl.rgba;
   rgba->SetName("RGBA");
   rgba->SetNumberOfComponents(4);
   rgba->SetNumberOfTuples(static_cast<vtkIdType>(width) * height);
+  rgba->Modified();
   this->Image->GetPointData()->SetScalars(rgba);
 
   // Rows in chunks, so that progress is reported and an abort is seen
