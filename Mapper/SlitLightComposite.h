@@ -52,7 +52,7 @@ struct SliceLookup
   int nx = 1;
   int di = 0, dj = 0;                       // offsets to the next voxel in x and y (0 for one voxel)
   float xMax = 0.0f, yMax = 0.0f;
-  const unsigned char *occ0 = nullptr, *occ1 = nullptr; // the slices' blocks (null: no skipping)
+  const unsigned char *occ0 = nullptr, *occ1 = nullptr; // the slices' EmptyRadius (null: no skipping)
   int bx = 0;
 
   void SetUp(const Plane& plane)
@@ -64,14 +64,14 @@ struct SliceLookup
     nz = v.dims[2];
     zMax = static_cast<float>(nz - 1);
     kCur = -1;
-    if (v.occupied)
+    if (v.emptyRadius)
     {
       const size_t blocks = static_cast<size_t>(v.blocks[0]) * v.blocks[1];
       bx = v.blocks[0];
       const int n0 = S == Sampling::Nearest ? (plane.f < 0.5f ? plane.k0 : plane.k1) : plane.k0;
-      const int n1 = S == Sampling::Nearest ? n0 : plane.k1;
-      occ0 = v.occupied + n0 * blocks;
-      occ1 = v.occupied + n1 * blocks;
+      const int n1 = S == Sampling::Between ? plane.k1 : n0; // the slices read
+      occ0 = v.emptyRadius + n0 * blocks;
+      occ1 = v.emptyRadius + n1 * blocks;
     }
     const size_t slice = static_cast<size_t>(v.dims[0]) * v.dims[1];
     nx = v.dims[0];
@@ -105,10 +105,10 @@ struct SliceLookup
       d1 = vol->density + k1 * slice;
       g0 = vol->gradient ? vol->gradient + 3 * k * slice : nullptr;
       g1 = vol->gradient ? vol->gradient + 3 * k1 * slice : nullptr;
-      if (vol->occupied)
+      if (vol->emptyRadius)
       {
-        occ0 = vol->occupied + k * blocks;
-        occ1 = vol->occupied + k1 * blocks;
+        occ0 = vol->emptyRadius + k * blocks;
+        occ1 = vol->emptyRadius + k1 * blocks;
       }
     }
   }
@@ -140,29 +140,33 @@ struct SliceLookup
     int a, b;
     this->Block(x, y, a, b);
     const size_t at = static_cast<size_t>(b) * bx + a;
-    return occ0[at] || ((S == Sampling::Between || S == Sampling::Free) && occ1[at]);
+    return occ0[at] == 0 || ((S == Sampling::Between || S == Sampling::Free) && occ1[at] == 0);
   }
 
-  /// The first sample after k (at p, moving d per sample) that may lie
-  /// outside the block of p (and, for a tilted plane, outside its cell in
-  /// z): the ray's exit from the block, rounded down a little so that no
-  /// sample of the next block is missed.
+  /// The first sample after k (at p, moving d per sample, in an empty
+  /// block) that may lie outside the square of empty blocks around p's (and,
+  /// for a tilted plane, outside its cell in z): the ray's exit from it,
+  /// rounded down a little so that no sample beyond is missed.
   SLITLIGHT_INLINE int PastBlock(const glm::vec3& p, const glm::vec3& d, int k) const
   {
     int a, b;
     this->Block(p.x, p.y, a, b);
-    auto exit = [](float q, float dq, int block, float size) {
+    const size_t at = static_cast<size_t>(b) * bx + a;
+    const int reach = std::min(occ0[at], occ1[at]) - 1; // empty blocks on every side
+    // Exit from the cells [lo, hi) along one axis.
+    auto exit = [](float q, float dq, float lo, float hi) {
       if (dq > 0.0f)
       {
-        return ((block + 1) * size - q) / dq;
+        return (hi - q) / dq;
       }
-      return dq < 0.0f ? (q - block * size) / -dq : std::numeric_limits<float>::infinity();
+      return dq < 0.0f ? (q - lo) / -dq : std::numeric_limits<float>::infinity();
     };
     const float size = static_cast<float>(1 << BlockShift);
-    float steps = std::min(exit(p.x, d.x, a, size), exit(p.y, d.y, b, size));
+    float steps = std::min(exit(p.x, d.x, (a - reach) * size, (a + reach + 1) * size),
+      exit(p.y, d.y, (b - reach) * size, (b + reach + 1) * size));
     if (S == Sampling::Free && nz > 1)
     {
-      steps = std::min(steps, exit(std::min(std::max(p.z, 0.0f), zMax), d.z, kCur, 1.0f));
+      steps = std::min(steps, exit(std::min(std::max(p.z, 0.0f), zMax), d.z, kCur, kCur + 1.0f));
     }
     const float whole = std::floor(steps * (1.0f - 1e-5f) - 1e-4f);
     return whole >= 1.0f ? k + (whole < 1e8f ? static_cast<int>(whole) : 100000000) : k + 1;

@@ -47,15 +47,18 @@ struct Volume
   Region region;                   // what cropping and clipping leave
   bool nearest = false;            // nearest-neighbour instead of (tri)linear interpolation
   // Empty-space skipping: per slice and block of cells (SlitLightVolumePrep.h),
-  // 1 if some density the block interpolates is not empty; null: no skipping.
-  const unsigned char* occupied = nullptr;
+  // EmptyRadius's distances (0: something to sample); null: no skipping.
+  const unsigned char* emptyRadius = nullptr;
   int blocks[2] = { 0, 0 };
 };
 
-/// Marks the blocks whose density range holds a density that is not empty
-/// (Tables::empty), from the blocks' ranges (min, max interleaved).
+/// For each block of each slice (bx x by blocks per slice, from the blocks'
+/// density ranges, min and max interleaved): 0 if some density it
+/// interpolates is not empty under the tables (Tables::empty), else the
+/// Chebyshev distance in blocks to the nearest such block of its slice (at
+/// most 255): a view ray may cross the whole square of empty blocks around.
 template <typename TablesT>
-void Occupancy(const TablesT& tab, const float* range, size_t blocks, unsigned char* occupied)
+void EmptyRadius(const TablesT& tab, const float* range, int bx, int by, int slices, unsigned char* radius)
 {
   // Non-empty entries of the table up to each index: a range is occupied
   // when the count rises across it.
@@ -64,10 +67,45 @@ void Occupancy(const TablesT& tab, const float* range, size_t blocks, unsigned c
   {
     upTo[i + 1] = upTo[i] + (tab.empty[i] ? 0 : 1);
   }
-  for (size_t b = 0; b < blocks; ++b)
+  const size_t perSlice = static_cast<size_t>(bx) * by;
+  for (size_t b = 0; b < perSlice * slices; ++b)
   {
     const int lo = tab.Index(range[2 * b]), hi = tab.Index(range[2 * b + 1]);
-    occupied[b] = upTo[hi + 1] - upTo[lo] > 0 ? 1 : 0;
+    radius[b] = upTo[hi + 1] - upTo[lo] > 0 ? 0 : 255;
+  }
+  // Two chamfer passes per slice (8 neighbours: the Chebyshev distance).
+  for (int k = 0; k < slices; ++k)
+  {
+    unsigned char* r = radius + k * perSlice;
+    auto relax = [&](int i, int j, int di, int dj) {
+      const int a = i + di, b = j + dj;
+      if (a >= 0 && a < bx && b >= 0 && b < by)
+      {
+        const int via = r[static_cast<size_t>(b) * bx + a] + 1;
+        unsigned char& here = r[static_cast<size_t>(j) * bx + i];
+        here = static_cast<unsigned char>(std::min<int>(here, std::min(via, 255)));
+      }
+    };
+    for (int j = 0; j < by; ++j)
+    {
+      for (int i = 0; i < bx; ++i)
+      {
+        relax(i, j, -1, 0);
+        relax(i, j, -1, -1);
+        relax(i, j, 0, -1);
+        relax(i, j, 1, -1);
+      }
+    }
+    for (int j = by - 1; j >= 0; --j)
+    {
+      for (int i = bx - 1; i >= 0; --i)
+      {
+        relax(i, j, 1, 0);
+        relax(i, j, 1, 1);
+        relax(i, j, 0, 1);
+        relax(i, j, -1, 1);
+      }
+    }
   }
 }
 

@@ -71,7 +71,7 @@ struct vtkSlitLightVolumeMapper::Internals
   std::array<double, 8> tablesKey{}; // what the tables were built from
   vtkVolumeProperty* tablesProperty = nullptr;
   slitlight::FrameTables frameTables;
-  std::vector<unsigned char> occupied; // per block: not empty under the current tables
+  std::vector<unsigned char> emptyRadius; // per block: distance to a non-empty one under the tables
   vtkNew<vtkFloatArray> rgba;          // the output image's pixels
   std::vector<unsigned char> texture; // what Render() draws
   std::vector<float> coarse;          // the computed pixels at an image sample distance > 1
@@ -501,11 +501,12 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
     {
       slitlight::ComputeBlockRanges(*volume, this->NumberOfThreads);
     }
-    impl.occupied.resize(volume->blockRange.size() / 2);
-    slitlight::Occupancy(impl.tables, volume->blockRange.data(), impl.occupied.size(), impl.occupied.data());
-    kv.occupied = impl.occupied.data();
     kv.blocks[0] = slitlight::BlockCount(volume->dims[0]);
     kv.blocks[1] = slitlight::BlockCount(volume->dims[1]);
+    impl.emptyRadius.resize(volume->blockRange.size() / 2);
+    slitlight::EmptyRadius(impl.tables, volume->blockRange.data(), kv.blocks[0], kv.blocks[1],
+      volume->dims[2], impl.emptyRadius.data());
+    kv.emptyRadius = impl.emptyRadius.data();
   }
   std::copy(volume->dims, volume->dims + 3, kv.dims);
   kernel.vol = &kv;
