@@ -57,8 +57,10 @@ struct Volume
 /// interpolates is not empty under the tables (Tables::empty), else the
 /// Chebyshev distance in blocks to the nearest such block of its slice (at
 /// most 255): a view ray may cross the whole square of empty blocks around.
+/// (Slices [kBegin, kEnd) of them.)
 template <typename TablesT>
-void EmptyRadius(const TablesT& tab, const float* range, int bx, int by, int slices, unsigned char* radius)
+void EmptyRadius(const TablesT& tab, const float* range, int bx, int by, int kBegin, int kEnd,
+  unsigned char* radius)
 {
   // Non-empty entries of the table up to each index: a range is occupied
   // when the count rises across it.
@@ -68,13 +70,13 @@ void EmptyRadius(const TablesT& tab, const float* range, int bx, int by, int sli
     upTo[i + 1] = upTo[i] + (tab.empty[i] ? 0 : 1);
   }
   const size_t perSlice = static_cast<size_t>(bx) * by;
-  for (size_t b = 0; b < perSlice * slices; ++b)
+  for (size_t b = kBegin * perSlice; b < kEnd * perSlice; ++b)
   {
     const int lo = tab.Index(range[2 * b]), hi = tab.Index(range[2 * b + 1]);
     radius[b] = upTo[hi + 1] - upTo[lo] > 0 ? 0 : 255;
   }
   // Two chamfer passes per slice (8 neighbours: the Chebyshev distance).
-  for (int k = 0; k < slices; ++k)
+  for (int k = kBegin; k < kEnd; ++k)
   {
     unsigned char* r = radius + k * perSlice;
     auto relax = [&](int i, int j, int di, int dj) {

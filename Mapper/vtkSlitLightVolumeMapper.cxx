@@ -504,8 +504,10 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
     kv.blocks[0] = slitlight::BlockCount(volume->dims[0]);
     kv.blocks[1] = slitlight::BlockCount(volume->dims[1]);
     impl.emptyRadius.resize(volume->blockRange.size() / 2);
-    slitlight::EmptyRadius(impl.tables, volume->blockRange.data(), kv.blocks[0], kv.blocks[1],
-      volume->dims[2], impl.emptyRadius.data());
+    slitlight::ParallelFor(this->NumberOfThreads, 0, volume->dims[2], 8, [&](vtkIdType b, vtkIdType e) {
+      slitlight::EmptyRadius(impl.tables, volume->blockRange.data(), kv.blocks[0], kv.blocks[1],
+        static_cast<int>(b), static_cast<int>(e), impl.emptyRadius.data());
+    });
     kv.emptyRadius = impl.emptyRadius.data();
   }
   std::copy(volume->dims, volume->dims + 3, kv.dims);
