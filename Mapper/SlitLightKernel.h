@@ -557,7 +557,7 @@ private:
       const double dir = view.depthStep[a];
       if (std::abs(dir) < 1e-300)
       {
-        if (p[a] < -1e-9 || p[a] > maxIdx + 1e-9)
+        if (p[a] < -1e-6 || p[a] > maxIdx + 1e-6)
         {
           lo = 1.0;
           hi = 0.0;
@@ -578,8 +578,9 @@ private:
       last = 0;
       return;
     }
-    first = std::max(0, static_cast<int>(std::ceil((lo - view.tMin) / view.dt - 1e-9)));
-    last = std::min(nT - 1, static_cast<int>(std::floor((hi - view.tMin) / view.dt + 1e-9)));
+    // (1e-6 of a step: rounding of world coordinates far from the origin, 2e-9 at 1e7)
+    first = std::max(0, static_cast<int>(std::ceil((lo - view.tMin) / view.dt - 1e-6)));
+    last = std::min(nT - 1, static_cast<int>(std::floor((hi - view.tMin) / view.dt + 1e-6)));
   }
 
   void RenderRow(int j, float* out, Scratch& s) const
@@ -978,7 +979,9 @@ private:
   bool PlaneAt(double z, detail::Plane& plane) const
   {
     const int nz = vol->dims[2];
-    const double tol = nz > 1 ? 1e-9 : 0.5; // a lone slice is seen half a voxel deep
+    // Rounding at the end slices (1e-6, as Density's faces: an origin of 1e7
+    // puts the top row 2e-9 outside); a lone slice is seen half a voxel deep.
+    const double tol = nz > 1 ? 1e-6 : 0.5;
     if (!(z >= -tol && z <= nz - 1 + tol))
     {
       return false;
