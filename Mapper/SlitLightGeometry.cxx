@@ -7,6 +7,7 @@
 #include "vtkNew.h"
 
 #include <algorithm>
+#include <cfloat>
 #include <cmath>
 
 namespace slitlight
@@ -34,6 +35,20 @@ glm::dvec3 Affine(const double m[16], const glm::dvec3& p)
 bool Small(double component, const glm::dvec3& v)
 {
   return std::abs(component) <= 1e-7 * glm::length(v);
+}
+
+/// The smallest voxel spacing of an index -> world map (1 when degenerate):
+/// gradients are taken per this length, so that their size (tested against
+/// a fixed threshold for "no surface") does not depend on the units.
+double SmallestSpacing(const double m[16])
+{
+  double s = 0.0;
+  for (int a = 0; a < 3; ++a)
+  {
+    const double len = glm::length(glm::dvec3(m[a], m[4 + a], m[8 + a]));
+    s = len > 0.0 && (s == 0.0 || len < s) ? len : s;
+  }
+  return s > 0.0 ? s : 1.0;
 }
 }
 
@@ -171,7 +186,7 @@ bool PlaneView(const ImageFrame& f, const double indexToWorld[16], const int dim
   basisT[0] = glm::dvec3(f.right.x, f.dop.x, f.up.x);
   basisT[1] = glm::dvec3(f.right.y, f.dop.y, f.up.y);
   basisT[2] = glm::dvec3(f.right.z, f.dop.z, f.up.z);
-  view.gradientToView = basisT * toWorld;
+  view.gradientToView = basisT * toWorld * SmallestSpacing(indexToWorld);
 
   const bool planar = Small(view.colStep.z, view.colStep) && Small(view.depthStep.z, view.depthStep) &&
     Small(view.rowStep.x, view.rowStep) && Small(view.rowStep.y, view.rowStep);
@@ -192,7 +207,13 @@ Light PlaneLight(const ImageFrame& f, vtkLight* vtkL, bool& offPlane)
   vtkL->GetTransformedFocalPoint(focal);
   vtkL->GetDiffuseColor(rgb);
   const double intensity = vtkL->GetIntensity();
-  l.color = glm::vec3(glm::dvec3(rgb[0], rgb[1], rgb[2]) * intensity);
+  // Intensity x colour within [0, the largest float] (NaN: 0), so that the
+  // kernel never multiplies an infinite light by a zero weight.
+  for (int c = 0; c < 3; ++c)
+  {
+    const double v = rgb[c] * intensity;
+    l.color[c] = v > 0.0 ? static_cast<float>(std::min(v, static_cast<double>(FLT_MAX))) : 0.0f;
+  }
   const glm::dvec3 p(pos[0], pos[1], pos[2]);
   if (vtkL->GetPositional())
   {
@@ -245,12 +266,13 @@ void SetUpPerspective(vtkCamera* cam, double aspect, const double indexToWorld[1
   vtkNew<vtkMatrix4x4> w2i;
   w2i->DeepCopy(indexToWorld);
   w2i->Invert();
+  const double spacing = SmallestSpacing(indexToWorld);
   for (int r = 0; r < 3; ++r)
   {
     for (int c = 0; c < 3; ++c)
     {
       P.worldToIndex[c][r] = w2i->GetElement(r, c);
-      P.gradientToWorld[r][c] = w2i->GetElement(r, c); // the transpose
+      P.gradientToWorld[r][c] = w2i->GetElement(r, c) * spacing; // the transpose, per voxel
     }
     P.worldToIndexOffset[r] = w2i->GetElement(r, 3);
   }
