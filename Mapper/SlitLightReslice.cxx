@@ -12,7 +12,8 @@
 
 namespace slitlight
 {
-void Reslice(const ImageFrame& frame, double spacing, int threads, const Prepared& src, Prepared& dst)
+bool Reslice(const ImageFrame& frame, double spacing, int threads, double maxVoxels,
+  const Prepared& src, Prepared& dst, double& voxels)
 {
   // The resliced grid: axes right, dop, up through the world origin, so that
   // it depends on the orientation only (pans and zooms reuse it).
@@ -35,11 +36,22 @@ void Reslice(const ImageFrame& frame, double spacing, int threads, const Prepare
       hi[a] = std::max(hi[a], glm::dot(w, axes[a]));
     }
   }
-  vtkNew<vtkMatrix4x4> outToWorld;
+  double count[3];
+  voxels = 1.0;
   for (int a = 0; a < 3; ++a)
   {
     lo[a] = std::floor(lo[a] / spacing) * spacing;
-    dst.dims[a] = static_cast<int>(std::ceil((hi[a] - lo[a]) / spacing - 1e-9)) + 1;
+    count[a] = std::ceil((hi[a] - lo[a]) / spacing - 1e-9) + 1.0;
+    voxels *= count[a];
+  }
+  if (!(voxels <= maxVoxels))
+  {
+    return false;
+  }
+  vtkNew<vtkMatrix4x4> outToWorld;
+  for (int a = 0; a < 3; ++a)
+  {
+    dst.dims[a] = static_cast<int>(count[a]);
   }
   for (int r = 0; r < 3; ++r)
   {
@@ -83,5 +95,6 @@ void Reslice(const ImageFrame& frame, double spacing, int threads, const Prepare
   dst.density.assign(op, op + out->GetNumberOfTuples());
   dst.gradient.clear();
   dst.blockRange.clear();
+  return true;
 }
 } // namespace slitlight

@@ -13,7 +13,10 @@ namespace slitlight
 /// Resamples src into dst on an isotropic grid of the given spacing whose
 /// axes are the frame's right, dop and up through the world origin (so that
 /// it depends on the orientation only); linear, outside = density 0.
-void Reslice(const ImageFrame& frame, double spacing, int threads, const Prepared& src, Prepared& dst);
+/// False, with dst untouched, when the grid would have more than maxVoxels
+/// voxels (`voxels` says how many).
+bool Reslice(const ImageFrame& frame, double spacing, int threads, double maxVoxels,
+  const Prepared& src, Prepared& dst, double& voxels);
 }
 
 #endif

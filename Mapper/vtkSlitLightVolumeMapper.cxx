@@ -33,14 +33,55 @@
 #include "vtkVolumeProperty.h"
 
 #include <array>
+#include <limits>
+#include <new>
+#if defined(__SSE2__) || defined(_M_X64)
+#include <xmmintrin.h>
+#endif
 #include <cmath>
 #include <vector>
 
 vtkStandardNewMacro(vtkSlitLightVolumeMapper);
+
+namespace
+{
+// Limits that keep every index and allocation addressable (docs/stability.md).
+constexpr double kMaxPoints = 4611686018427387904.0; // 2^62 input points
+constexpr double kMaxSamplesPerRay = 16777216.0;     // 2^24
+constexpr double kMaxSamplesPerRow = 134217728.0;    // 2^27: a row's stored light field
+/// The resliced grid: 64 times the input (anisotropy and rotation), at
+/// least 2^27 voxels, at most what an int extent addresses.
+double kMaxReslicedVoxels(const slitlight::Prepared& source)
+{
+  const double n = static_cast<double>(source.dims[0]) * source.dims[1] * source.dims[2];
+  return std::min(2147483647.0, std::max(134217728.0, 64.0 * n));
+}
+}
 vtkCxxSetObjectMacro(vtkSlitLightVolumeMapper, ScatteringFunction, vtkPiecewiseFunction);
 
 namespace
 {
+/// Denormal floats flushed to zero while it lives (x86 SSE: FTZ and DAZ),
+/// then the thread's previous mode back. A transmittance decaying over
+/// thousands of steps would otherwise crawl through the denormals, many
+/// times slower than normal arithmetic (docs/stability.md); values below
+/// 1e-38 make no visible difference.
+class FlushDenormals
+{
+public:
+#if defined(__SSE2__) || defined(_M_X64)
+  FlushDenormals()
+    : Saved(_mm_getcsr())
+  {
+    _mm_setcsr(this->Saved | 0x8040); // FTZ (bit 15) and DAZ (bit 6)
+  }
+  ~FlushDenormals() { _mm_setcsr(this->Saved); }
+
+private:
+  unsigned int Saved;
+#endif
+};
+
 /// Renders image rows in parallel; each thread keeps its scratch arrays.
 struct RowFunctor
 {
@@ -50,6 +91,7 @@ struct RowFunctor
   void Initialize() {}
   void operator()(vtkIdType b, vtkIdType e)
   {
+    FlushDenormals flush;
     renderer->RenderRows(static_cast<int>(b), static_cast<int>(e), rgba, scratch.Local());
   }
   void Reduce() {}
@@ -140,7 +182,21 @@ double InPlaneSpacing(const slitlight::Prepared& v)
 
 vtkImageData* vtkSlitLightVolumeMapper::RenderToImage(vtkRenderer* ren, vtkVolume* vol)
 {
-  return this->RenderImage(ren, vol, nullptr);
+  return this->RenderImageOrError(ren, vol, nullptr);
+}
+
+vtkImageData* vtkSlitLightVolumeMapper::RenderImageOrError(
+  vtkRenderer* ren, vtkVolume* vol, const float* depth)
+{
+  try
+  {
+    return this->RenderImage(ren, vol, depth);
+  }
+  catch (const std::bad_alloc&)
+  {
+    vtkErrorMacro("Out of memory: the volume, the image or the samples per ray are too large.");
+    return nullptr;
+  }
 }
 
 vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
@@ -169,6 +225,12 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
   }
   int dims[3];
   input->GetDimensions(dims);
+  if (static_cast<double>(dims[0]) * dims[1] * dims[2] > kMaxPoints)
+  {
+    vtkErrorMacro("The input's dimensions " << dims[0] << " x " << dims[1] << " x " << dims[2]
+                                            << " are too large to address.");
+    return nullptr;
+  }
   if (dims[0] < 1 || dims[1] < 1 || dims[2] < 1 || input->GetNumberOfPoints() < 1)
   {
     vtkErrorMacro("The input image is empty.");
@@ -219,12 +281,19 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
 
   // Section 3.1: densities mapped linearly onto [0, 1] over the window.
   double window[2] = { this->DensityWindow[0], this->DensityWindow[1] };
+  if (!std::isfinite(window[0]) || !std::isfinite(window[1]))
+  {
+    vtkErrorMacro("The density window (" << window[0] << ", " << window[1] << ") is not finite.");
+    return nullptr;
+  }
   if (!(window[1] > window[0]))
   {
+    // NaN and Inf voxels count as the window's minimum: the window is the finite range.
     scalars->GetFiniteRange(window, component);
     if (!(window[0] <= window[1]))
     {
-      window[0] = window[1] = 0.0;
+      vtkErrorMacro("The scalars have no finite value (their range is NaN): set a density window.");
+      return nullptr;
     }
   }
   Internals& impl = *this->Impl;
@@ -364,6 +433,29 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
     vtkWarningMacro("Gradient opacity is not supported yet: it is ignored.");
     this->WarnedGradientOpacity = true;
   }
+  // A positional light very far away (more than 1e6 volume diagonals) is
+  // the directional light from where it is: its rays are parallel to 1e-6,
+  // and the diverging rays' arithmetic would lose its digits (no shadow at 1e20).
+  bool farLight = false;
+  glm::dvec3 farTravel(0.0);
+  if (light && light->GetPositional())
+  {
+    double p[3];
+    light->GetTransformedPosition(p);
+    glm::dvec3 lo(VTK_DOUBLE_MAX), hi(-VTK_DOUBLE_MAX);
+    for (int c = 0; c < 8; ++c)
+    {
+      double idx[4] = { (c & 1) ? sampleDims[0] - 1.0 : 0.0, (c & 2) ? sampleDims[1] - 1.0 : 0.0,
+        (c & 4) ? sampleDims[2] - 1.0 : 0.0, 1.0 };
+      double w[4];
+      indexToWorld->MultiplyPoint(idx, w);
+      lo = glm::min(lo, glm::dvec3(w[0], w[1], w[2]));
+      hi = glm::max(hi, glm::dvec3(w[0], w[1], w[2]));
+    }
+    farTravel = 0.5 * (lo + hi) - glm::dvec3(p[0], p[1], p[2]);
+    farLight = glm::length(farTravel) > 1e6 * std::max(glm::length(hi - lo), minSpacing);
+  }
+
   kernel.opt.blend = blend;
   kernel.opt.shadows = this->Shadows != 0;
   kernel.opt.shade = shade;
@@ -382,6 +474,11 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
     kernel.view = view;
     slitlight::SetUpPerspective(cam, static_cast<double>(grid.width) / grid.height, impl.source.indexToWorld,
       impl.source.dims, light, kernel.view.persp);
+    if (farLight)
+    {
+      kernel.view.persp.positional = false;
+      kernel.view.persp.travel = farTravel;
+    }
   }
   slitlight::Prepared* volume = &impl.source;
   this->LastRenderWasDirect = perspective ||
@@ -419,7 +516,15 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
       !same(orientation.data(), impl.reslicedOrientation.data(), 9) ||
       !same(sourceMatrix.data(), impl.reslicedSourceMatrix.data(), 16))
     {
-      slitlight::Reslice(frame, minSpacing, this->NumberOfThreads, impl.source, impl.resliced);
+      double voxels = 0.0;
+      if (!slitlight::Reslice(frame, minSpacing, this->NumberOfThreads, kMaxReslicedVoxels(impl.source),
+            impl.source, impl.resliced, voxels))
+      {
+        vtkErrorMacro("This view reslices the volume onto "
+          << voxels << " voxels of its smallest spacing " << minSpacing
+          << ": too many (extreme aspect ratio?). View it along the slice axis or resample it.");
+        return nullptr;
+      }
       impl.reslicedOrientation = orientation;
       impl.reslicedSourceMatrix = sourceMatrix;
       impl.reslicedFrom = impl.source.builtFrom;
@@ -449,6 +554,29 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
     slitlight::PlaneView(frame, volume->indexToWorld, volume->dims, step, view);
   }
   const int cw = grid.width, ch = grid.height;
+  {
+    // No ray through the volume is longer than its diagonal: bound the
+    // samples per ray (and per row, which the light sweeps store) first.
+    double diagonal = 0.0;
+    for (int r = 0; r < 3; ++r)
+    {
+      double e = 0.0;
+      for (int a = 0; a < 3; ++a)
+      {
+        e += std::abs(indexToWorld->GetElement(r, a)) * (sampleDims[a] - 1);
+      }
+      diagonal += e * e;
+    }
+    const double perRay = std::sqrt(diagonal) / step + 2.0;
+    if (!(perRay <= kMaxSamplesPerRay && perRay * cw <= kMaxSamplesPerRow))
+    {
+      vtkErrorMacro("The sample distance " << step << " gives up to " << perRay
+                                           << " samples per ray across the volume: too many; "
+                                              "raise SampleDistance.");
+      return nullptr;
+    }
+  }
+
   if (light)
   {
     bool offPlane = false;
@@ -465,6 +593,14 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
     kernel.light = slitlight::Headlight();
   }
   kernel.light.ambient = kernel.light.color * static_cast<float>(property->GetAmbient(0));
+  if (farLight)
+  {
+    // (see farLight above)
+    kernel.light.positional = false;
+    const glm::dvec2 inPlane(glm::dot(farTravel, frame.right), glm::dot(farTravel, frame.dop));
+    kernel.light.direction =
+      glm::length(inPlane) > 0.0 ? inPlane / glm::length(inPlane) : glm::dvec2(0.0, 1.0);
+  }
   const bool sobel = this->GradientEstimator == SOBEL;
   if (shade && (volume->gradient.empty() || volume->sobel != sobel))
   {
@@ -580,13 +716,14 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
   }
   this->InvokeEvent(vtkCommand::EndEvent, nullptr);
 
-  // No output ever holds NaN or Inf.
+  // No output ever holds NaN or Inf: NaN is 0, and beyond the float range
+  // (an intensity of 1e38 and more) a pixel saturates at the largest float.
   float* px = rgba->GetPointer(0);
   for (vtkIdType n = 0; n < 4 * static_cast<vtkIdType>(width) * height; ++n)
   {
     if (!std::isfinite(px[n]))
     {
-      px[n] = 0.0f;
+      px[n] = px[n] > 0.0f ? std::numeric_limits<float>::max() : 0.0f;
     }
   }
   timer->StopTimer();
@@ -724,7 +861,7 @@ void vtkSlitLightVolumeMapper::Render(vtkRenderer* ren, vtkVolume* vol)
         origin[0], origin[1], origin[0] + size[0] - 1, origin[1] + size[1] - 1, depth.data());
     }
   }
-  vtkImageData* image = this->RenderImage(ren, vol, depth.empty() ? nullptr : depth.data());
+  vtkImageData* image = this->RenderImageOrError(ren, vol, depth.empty() ? nullptr : depth.data());
   if (!image || this->LastRenderAborted)
   {
     return;

@@ -375,6 +375,8 @@ protected:
   /// The image, with view rays stopped at depth (a depth buffer of the
   /// renderer's size, or nullptr).
   vtkImageData* RenderImage(vtkRenderer* ren, vtkVolume* vol, const float* depth);
+  /// RenderImage, with running out of memory reported as an error.
+  vtkImageData* RenderImageOrError(vtkRenderer* ren, vtkVolume* vol, const float* depth);
 
   /// The scalars to render (with errors for what cannot be), the component,
   /// the number of samples per axis and whether they are cell data.
