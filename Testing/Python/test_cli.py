@@ -314,6 +314,17 @@ def test_truncated_copy_of_shared_cthead(tmp_path):
     assert "truncated" in assert_one_error_line(result)
 
 
+def test_header_that_claims_far_more_voxels_than_the_file_holds(tmp_path):
+    # 10^15 voxels announced, 1000 bytes present: refused before any allocation.
+    (tmp_path / "v.raw").write_bytes(b"\0" * 1000)
+    (tmp_path / "big.mhd").write_text("ObjectType = Image\nNDims = 3\nDimSize = 100000 100000 100000\n"
+                                      "ElementType = MET_USHORT\nElementDataFile = v.raw\n")
+    result = run_cli("render", tmp_path / "big.mhd", "-o", tmp_path / "x.png", timeout=60)
+    line = assert_one_error_line(result)
+    assert "truncated" in line and "v.raw" in line, line
+    assert not (tmp_path / "x.png").exists()
+
+
 def test_metaimage_whose_data_file_is_missing(tmp_path):
     header, data = write_metaimage(tmp_path, "phantom", True)
     os.remove(data)

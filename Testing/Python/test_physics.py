@@ -214,16 +214,16 @@ def test_image_is_linear_in_the_light_intensity():
         ("positional", (20.0, 80.0, 6.0)),  # behind
     ],
 )
-def test_one_and_two_threads_give_the_same_bits(light):
+def test_one_two_and_eight_threads_and_repeated_runs_give_the_same_bits(light):
     img_data = symmetric_volume()
     prop = step_property(threshold=0.3, opacity=0.3, unit=1.0, shade=True)
     s = Scene(img_data, prop, 48, 16)
     (positional if light[0] == "positional" else directional)(s.ren, light[1])
     s.mapper.SetNumberOfThreads(1)
     one = s.render()
-    s.mapper.SetNumberOfThreads(2)
-    two = s.render()
-    assert np.array_equal(one, two)
+    for threads in (2, 8, 8, 1, 2):
+        s.mapper.SetNumberOfThreads(threads)
+        assert np.array_equal(s.render(), one), threads
     assert one[..., 0].max() > 0.01
 
 
