@@ -1,11 +1,35 @@
 #!/usr/bin/env bash
 # Sets everything up and runs every test (C++ and Python) through ctest,
-# under Xvfb for the tests that open a window.
+# under Xvfb for the tests that open a window; then, in a second build
+# directory configured with -DSLITLIGHT_SANITIZE=ON, the whole suite again
+# under AddressSanitizer and UndefinedBehaviorSanitizer, which fails on any
+# report (SLITLIGHT_SANITIZED_RUN=0 skips it).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${SLITLIGHT_BUILD_DIR:-$here/build}"
 bash "$here/tools/setup.sh"
-cd "$build"
-# -noreset: without it a second window in one run can abort the X connection.
-xvfb-run -a -s "-screen 0 1280x1024x24 -noreset" \
-  ctest --output-on-failure --timeout 1200 "$@"
+run_ctest() {
+  # -noreset: without it a second window in one run can abort the X connection.
+  (cd "$1" && xvfb-run -a -s "-screen 0 1280x1024x24 -noreset" \
+    ctest --output-on-failure --timeout 1200 "${@:2}")
+}
+run_ctest "$build" "$@"
+
+if [ "${SLITLIGHT_SANITIZED_RUN:-1}" != "0" ]; then
+  asan="${SLITLIGHT_SANITIZE_BUILD_DIR:-$build-sanitize}"
+  SLITLIGHT_BUILD_DIR="$asan" SLITLIGHT_CMAKE_ARGS="${SLITLIGHT_CMAKE_ARGS:-} -DSLITLIGHT_SANITIZE=ON" \
+    bash "$here/tools/setup.sh"
+  # The tests' environment (Testing/CMakeLists.txt) makes the first report
+  # stop its process and writes every report here, children's included.
+  reports="$asan/sanitizer-reports"
+  rm -rf "$reports"
+  mkdir -p "$reports"
+  status=0
+  run_ctest "$asan" "$@" || status=$?
+  if [ -n "$(ls -A "$reports")" ]; then
+    echo "test.sh: sanitizer reports in $reports:" >&2
+    cat "$reports"/* >&2
+    exit 1
+  fi
+  exit "$status"
+fi

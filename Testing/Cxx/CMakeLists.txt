@@ -13,6 +13,9 @@ foreach (scene IN LISTS slitlight_scenes)
       -D "${SLITLIGHT_DATA_DIR}" -R "${SLITLIGHT_REFERENCE_DIR}"
       -V "${SLITLIGHT_BASELINE_DIR}/${scene}.png" -T "${CMAKE_BINARY_DIR}/Testing/Temporary")
   set_tests_properties("Cxx.Scene.${scene}" PROPERTIES SKIP_RETURN_CODE 125)
+  if (SLITLIGHT_SANITIZE)
+    set_tests_properties("Cxx.Scene.${scene}" PROPERTIES ENVIRONMENT "${SLITLIGHT_SANITIZER_ENV}")
+  endif ()
 endforeach ()
 
 # Regenerates the stored references and baselines after an intended change
