@@ -20,7 +20,8 @@ if [ "${SLITLIGHT_SANITIZED_RUN:-1}" != "0" ]; then
   SLITLIGHT_BUILD_DIR="$asan" SLITLIGHT_CMAKE_ARGS="${SLITLIGHT_CMAKE_ARGS:-} -DSLITLIGHT_SANITIZE=ON" \
     bash "$here/tools/setup.sh"
   # The tests' environment (Testing/CMakeLists.txt) makes the first report
-  # stop its process and writes every report here, children's included.
+  # stop its process (failing its test) and writes ASan's reports here,
+  # children's included.
   reports="$asan/sanitizer-reports"
   rm -rf "$reports"
   mkdir -p "$reports"

@@ -18,6 +18,8 @@ WROTE = re.compile(r"^wrote (?P<path>.+) \((?P<w>\d+)x(?P<h>\d+)\) in (?P<t>\d+\
 
 
 def run_cli(*args, timeout=300):
+    # the sanitized build's tests run several times slower: SLITLIGHT_TIMEOUT_SCALE
+    timeout *= float(os.environ.get("SLITLIGHT_TIMEOUT_SCALE", "1"))
     return subprocess.run([sys.executable, "-m", "slitlight", *map(str, args)],
                           capture_output=True, text=True, timeout=timeout, env=dict(os.environ))
 

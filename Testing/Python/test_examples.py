@@ -15,7 +15,8 @@ from slitlight import scenes
 
 SOURCE_DIR = os.environ.get("SLITLIGHT_SOURCE_DIR") or os.path.join(os.path.dirname(__file__), os.pardir, os.pardir)
 PY_EXAMPLE = os.path.join(SOURCE_DIR, "Examples", "slitlight_head.py")
-TIMEOUT = 60.0  # seconds each run may take
+TIMEOUT = 60.0  # seconds each run may take, times SLITLIGHT_TIMEOUT_SCALE (the sanitized build sets it)
+TIMEOUT *= float(os.environ.get("SLITLIGHT_TIMEOUT_SCALE", "1"))
 
 needs_display = pytest.mark.skipif(not os.environ.get("DISPLAY"), reason="needs an X display (run under xvfb-run)")
 
