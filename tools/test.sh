@@ -13,7 +13,9 @@ run_ctest() {
   (cd "$1" && xvfb-run -a -s "-screen 0 1280x1024x24 -noreset" \
     ctest --output-on-failure --timeout 1200 "${@:2}")
 }
-run_ctest "$build" "$@"
+# Both runs go on when the first fails; the script fails if either did.
+status=0
+run_ctest "$build" "$@" || status=$?
 
 if [ "${SLITLIGHT_SANITIZED_RUN:-1}" != "0" ]; then
   asan="${SLITLIGHT_SANITIZE_BUILD_DIR:-$build-sanitize}"
@@ -25,12 +27,11 @@ if [ "${SLITLIGHT_SANITIZED_RUN:-1}" != "0" ]; then
   reports="$asan/sanitizer-reports"
   rm -rf "$reports"
   mkdir -p "$reports"
-  status=0
   run_ctest "$asan" "$@" || status=$?
   if [ -n "$(ls -A "$reports")" ]; then
     echo "test.sh: sanitizer reports in $reports:" >&2
     cat "$reports"/* >&2
-    exit 1
+    status=1
   fi
-  exit "$status"
 fi
+exit "$status"
