@@ -18,6 +18,8 @@ WROTE = re.compile(r"^wrote (?P<path>.+) \((?P<w>\d+)x(?P<h>\d+)\) in (?P<t>\d+\
 
 
 def run_cli(*args, timeout=300):
+    # the sanitized build's tests run several times slower: SLITLIGHT_TIMEOUT_SCALE
+    timeout *= float(os.environ.get("SLITLIGHT_TIMEOUT_SCALE", "1"))
     return subprocess.run([sys.executable, "-m", "slitlight", *map(str, args)],
                           capture_output=True, text=True, timeout=timeout, env=dict(os.environ))
 
@@ -312,6 +314,17 @@ def test_truncated_copy_of_shared_cthead(tmp_path):
     truncate(tmp_path / "cthead_128x128x113.zraw", 0.3)
     result = run_cli("render", tmp_path / "cthead_128x128x113.mhd", "-o", tmp_path / "x.png")
     assert "truncated" in assert_one_error_line(result)
+
+
+def test_header_that_claims_far_more_voxels_than_the_file_holds(tmp_path):
+    # 10^15 voxels announced, 1000 bytes present: refused before any allocation.
+    (tmp_path / "v.raw").write_bytes(b"\0" * 1000)
+    (tmp_path / "big.mhd").write_text("ObjectType = Image\nNDims = 3\nDimSize = 100000 100000 100000\n"
+                                      "ElementType = MET_USHORT\nElementDataFile = v.raw\n")
+    result = run_cli("render", tmp_path / "big.mhd", "-o", tmp_path / "x.png", timeout=60)
+    line = assert_one_error_line(result)
+    assert "truncated" in line and "v.raw" in line, line
+    assert not (tmp_path / "x.png").exists()
 
 
 def test_metaimage_whose_data_file_is_missing(tmp_path):
