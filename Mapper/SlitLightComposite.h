@@ -152,7 +152,26 @@ struct SliceLookup
     int a, b;
     this->Block(p.x, p.y, a, b);
     const size_t at = static_cast<size_t>(b) * bx + a;
-    const int reach = std::min(occ0[at], occ1[at]) - 1; // empty blocks on every side
+    int reach = std::min(occ0[at], occ1[at]) - 1; // empty blocks on every side
+    float zLo = static_cast<float>(kCur), zHi = kCur + 1.0f; // a tilted plane's cells in z
+    if (S == Sampling::Free && nz > 1)
+    {
+      // The same square in the slices a block's height above and below is
+      // empty too where every one of them says so: the ray may cross them.
+      const int lo = std::max(0, kCur - (1 << BlockShift));
+      const int hi = std::min(nz - 1, kCur + 1 + (1 << BlockShift));
+      int r = 255;
+      for (int kk = lo; kk <= hi && r > 0; ++kk)
+      {
+        r = std::min<int>(r, vol->emptyRadius[kk * blocks + at]);
+      }
+      if (r > 0)
+      {
+        reach = r - 1;
+        zLo = static_cast<float>(lo);
+        zHi = static_cast<float>(hi);
+      }
+    }
     // Exit from the cells [lo, hi) along one axis.
     auto exit = [](float q, float dq, float lo, float hi) {
       if (dq > 0.0f)
@@ -166,7 +185,7 @@ struct SliceLookup
       exit(p.y, d.y, (b - reach) * size, (b + reach + 1) * size));
     if (S == Sampling::Free && nz > 1)
     {
-      steps = std::min(steps, exit(std::min(std::max(p.z, 0.0f), zMax), d.z, kCur, kCur + 1.0f));
+      steps = std::min(steps, exit(std::min(std::max(p.z, 0.0f), zMax), d.z, zLo, zHi));
     }
     const float whole = std::floor(steps * (1.0f - 1e-5f) - 1e-4f);
     return whole >= 1.0f ? k + (whole < 1e8f ? static_cast<int>(whole) : 100000000) : k + 1;
