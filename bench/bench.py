@@ -541,10 +541,11 @@ def section_speed(b):
         "ImageSampleDistance 1, SampleDistance 1 (still renders). Medians leave out the first frame of each "
         "orientation (the first at elevation 0 includes both mappers' preprocessing; at other elevations the "
         "slit-light first frame includes the first reslice).",
-        "At elevation 0 the slit-light mapper renders straight from the slices; at any other elevation a change "
-        "of azimuth is a new orientation, so it reslices the volume (vtkImageReslice) on every frame of the "
-        "sweep: the median includes the reslice. \"Again, reslice reused\" renders the same orientation a "
-        "second time (what a transfer function or light edit costs).",
+        "At elevation 0 the slit-light mapper renders straight from the slices. At any other elevation a change "
+        "of azimuth is a new orientation: with ResliceObliqueViews on it reslices the volume (vtkImageReslice) "
+        "on every frame of the sweep and the median includes the reslice (\"again, reslice reused\" renders the "
+        "same orientation a second time: what a transfer function or light edit costs); the presets turn it "
+        "off and sample the tilted planes in place (\"frames resliced\" 0).",
     ] + extra + notes
     b.add("speed: slit-light vs fixed-point", md_table(header, rows), notes)
 
