@@ -931,7 +931,7 @@ void vtkSlitLightVolumeMapper::SetPreset(int preset)
     { 0.5, SLICE_PLANES, 1.0, 0.02, 1024, 1.0, 0, 0 },    // fast
     { 1.0, SLICE_PLANES, 1.0, 0.002, 4096, 1.0, 0, 0 },   // balanced
     { 2.0, PIXEL_PLANES, 1.0, 0.0005, 16384, 1.0, 0, 0 }, // accurate
-    { 8.0, PIXEL_PLANES, 1.0, 0.0, 65536, 0.25, 1, 0 },   // reference
+    { 32.0, PIXEL_PLANES, 1.0, 0.0, 65536, 0.25, 1, 0 },  // reference (CThead: 32 -> 64 changes 2.0e-4 RMS)
   };
   if (preset < PRESET_FAST || preset > PRESET_REFERENCE)
   {

@@ -209,9 +209,11 @@ def main(argv=None):
     for name, image, window, up, light in scene_list(args):
         sc = Scene(image, window, up, light, args.size, args.azimuth, args.threads)
         ref, t_ref = sc.render(3, frames=1)
-        finer, _ = sc.render(3, [("SetSamplesPerVoxel", 16.0)], frames=1)
+        sc.mapper.SetPreset(3)
+        spv = sc.mapper.GetSamplesPerVoxel()
+        finer, _ = sc.render(3, [("SetSamplesPerVoxel", 2 * spv)], frames=1)
         conv = image_error(finer, ref)
-        note = (f"{name}: reference {t_ref:.2f} s/frame; halving its step (16 samples per voxel) changes it by "
+        note = (f"{name}: reference {t_ref:.2f} s/frame; halving its step ({2 * spv:g} samples per voxel) changes it by "
                 f"RMS {conv['rms']:.2e} (limit {1 / 4096:.2e}), max {conv['max']:.3f}")
         notes.append(note)
         print(note, flush=True)

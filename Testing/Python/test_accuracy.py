@@ -77,8 +77,10 @@ def test_the_reference_is_lit(reference):
 
 
 def test_the_reference_has_converged(scene, reference):
-    # Measured: RMS 2.2e-05 between 8 and 16 samples per voxel (limit 1/4096 = 2.4e-04).
-    finer = scene.render(scene.mapper.PRESET_REFERENCE, SamplesPerVoxel=16.0)
+    # Halving the reference's step again (32 -> 64 samples per voxel) changes
+    # it by less than 1/4096 = 2.4e-04 RMS (measured here with 8 -> 16: 2.2e-05).
+    scene.mapper.SetPreset(scene.mapper.PRESET_REFERENCE)
+    finer = scene.render(scene.mapper.PRESET_REFERENCE, SamplesPerVoxel=2 * scene.mapper.GetSamplesPerVoxel())
     assert rms(finer, reference) < 1.0 / 4096
 
 
