@@ -121,7 +121,7 @@ ImageGrid SliceGrid(const View& pv, int slices, double columnPixels, double imag
   const int m = std::max(1, static_cast<int>(std::ceil(imageStep / perSlice - 1e-9)));
   g.sy = m * perSlice;
   // The slices k = 0, m, 2m, ... whose rows lie within a grid row of the image.
-  double yLo = VTK_DOUBLE_MAX, yHi = -VTK_DOUBLE_MAX;
+  double yLo = VTK_DOUBLE_MAX;
   int count = 0;
   for (int k = 0; k < slices; k += m)
   {
@@ -129,7 +129,6 @@ ImageGrid SliceGrid(const View& pv, int slices, double columnPixels, double imag
     if (y >= -0.5 - g.sy && y <= h - 0.5 + g.sy)
     {
       yLo = std::min(yLo, y);
-      yHi = std::max(yHi, y);
       ++count;
     }
   }
@@ -140,7 +139,6 @@ ImageGrid SliceGrid(const View& pv, int slices, double columnPixels, double imag
   g.height = count;
   g.y0 = yLo;
   g.boundedRows = true;
-  (void)yHi;
   return g;
 }
 

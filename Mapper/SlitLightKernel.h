@@ -485,12 +485,6 @@ inline bool Open(float transmittance, float threshold)
   return transmittance > 0.0f && transmittance >= threshold;
 }
 
-/// sqrt(1 + (a / b)^2), the path length per unit step along b; 1 where b = 0.
-inline double Hypot1(double a, double b)
-{
-  return b != 0.0 ? std::sqrt(1.0 + (a / b) * (a / b)) : 1.0;
-}
-
 } // namespace detail
 
 /**
