@@ -54,6 +54,7 @@ struct SliceLookup
   float xMax = 0.0f, yMax = 0.0f;
   const unsigned char *occ0 = nullptr, *occ1 = nullptr; // the slices' EmptyRadius (null: no skipping)
   int bx = 0;
+  int shift = BlockShift; // of the blocks occ0 and occ1 hold
 
   void SetUp(const Plane& plane)
   {
@@ -64,14 +65,17 @@ struct SliceLookup
     nz = v.dims[2];
     zMax = static_cast<float>(nz - 1);
     kCur = -1;
-    if (v.emptyRadius)
+    if (S == Sampling::Free ? v.emptyRadius != nullptr : v.fineRadius != nullptr)
     {
-      const size_t blocks = static_cast<size_t>(v.blocks[0]) * v.blocks[1];
-      bx = v.blocks[0];
+      const unsigned char* radius = S == Sampling::Free ? v.emptyRadius : v.fineRadius;
+      const int* count = S == Sampling::Free ? v.blocks : v.fineBlocks;
+      shift = S == Sampling::Free ? BlockShift : FineShift;
+      const size_t perSlice = static_cast<size_t>(count[0]) * count[1];
+      bx = count[0];
       const int n0 = S == Sampling::Nearest ? (plane.f < 0.5f ? plane.k0 : plane.k1) : plane.k0;
       const int n1 = S == Sampling::Between ? plane.k1 : n0; // the slices read
-      occ0 = v.emptyRadius + n0 * blocks;
-      occ1 = v.emptyRadius + n1 * blocks;
+      occ0 = radius + n0 * perSlice;
+      occ1 = radius + n1 * perSlice;
     }
     const size_t slice = static_cast<size_t>(v.dims[0]) * v.dims[1];
     nx = v.dims[0];
@@ -113,34 +117,68 @@ struct SliceLookup
     }
   }
 
-  /// The cell of (x, y): its first voxel and the weights (x, y are clamped).
-  SLITLIGHT_INLINE void Cell(float& x, float& y, size_t& at, float& fx, float& fy) const
+  /// Where (x, y) falls: the clamped position, its cell's first voxel and
+  /// the weights of the cell's far corners.
+  struct Cell
   {
-    x = std::min(std::max(x, 0.0f), xMax);
-    y = std::min(std::max(y, 0.0f), yMax);
-    const int i = std::min(static_cast<int>(x), std::max(nx - 2, 0));
-    const int j = std::min(static_cast<int>(y), std::max(static_cast<int>(yMax) - 1, 0));
-    fx = x - i;
-    fy = y - j;
-    at = static_cast<size_t>(j) * nx + i;
+    float x, y, fx, fy;
+    int i, j;
+    size_t at;
+  };
+
+  SLITLIGHT_INLINE Cell Locate(float x, float y) const
+  {
+    Cell c;
+    c.x = std::min(std::max(x, 0.0f), xMax);
+    c.y = std::min(std::max(y, 0.0f), yMax);
+    c.i = std::min(static_cast<int>(c.x), std::max(nx - 2, 0));
+    c.j = std::min(static_cast<int>(c.y), std::max(static_cast<int>(yMax) - 1, 0));
+    c.fx = c.x - c.i;
+    c.fy = c.y - c.j;
+    c.at = static_cast<size_t>(c.j) * nx + c.i;
+    return c;
   }
 
-  /// The block of cells that (x, y) lies in, as Cell() finds the cell.
+  /// The empty-space distance of the block a cell lies in (0: occupied).
+  SLITLIGHT_INLINE int Radius(const Cell& c) const
+  {
+    const size_t at = static_cast<size_t>(c.j >> shift) * bx + (c.i >> shift);
+    return (S == Sampling::Between || S == Sampling::Free) ? std::min(occ0[at], occ1[at]) : occ0[at];
+  }
+
+  /// The first sample after k (at cell c, in a block at distance r > 0)
+  /// that may lie outside the square of empty blocks around c's: the ray's
+  /// exit from it (by the clamped position, which moves no faster).
+  SLITLIGHT_INLINE int Skip(int k, int r, const Cell& c) const
+  {
+    const float size = static_cast<float>(1 << shift);
+    const int a = c.i >> shift, b = c.j >> shift;
+    auto exit = [&](float q, float per, int block) {
+      if (per > 0.0f)
+      {
+        return ((block + r) * size - q) * per;
+      }
+      return per < 0.0f ? ((block - r + 1) * size - q) * per : std::numeric_limits<float>::infinity();
+    };
+    const float steps = std::min(exit(c.x, perStep.x, a), exit(c.y, perStep.y, b));
+    const float whole = std::floor(steps * (1.0f - 1e-5f) - 1e-4f);
+    return k + 1 + (whole >= 1.0f ? (whole < 1e8f ? static_cast<int>(whole) : 100000000) : 0);
+  }
+
+  /// The view rays' step (index units per sample) for Skip: its reciprocal.
+  void SetStep(const glm::vec3& d)
+  {
+    perStep.x = d.x != 0.0f ? 1.0f / d.x : 0.0f;
+    perStep.y = d.y != 0.0f ? 1.0f / d.y : 0.0f;
+  }
+  glm::vec2 perStep{ 0.0f };
+
+  /// The block of cells that (x, y) lies in, as Locate() finds the cell.
   SLITLIGHT_INLINE void Block(float x, float y, int& a, int& b) const
   {
-    x = std::min(std::max(x, 0.0f), xMax);
-    y = std::min(std::max(y, 0.0f), yMax);
-    a = std::min(static_cast<int>(x), std::max(nx - 2, 0)) >> BlockShift;
-    b = std::min(static_cast<int>(y), std::max(static_cast<int>(yMax) - 1, 0)) >> BlockShift;
-  }
-
-  /// False when the block of (x, y) holds nothing but empty densities.
-  SLITLIGHT_INLINE bool Occupied(float x, float y) const
-  {
-    int a, b;
-    this->Block(x, y, a, b);
-    const size_t at = static_cast<size_t>(b) * bx + a;
-    return occ0[at] == 0 || ((S == Sampling::Between || S == Sampling::Free) && occ1[at] == 0);
+    const Cell c = this->Locate(x, y);
+    a = c.i >> shift;
+    b = c.j >> shift;
   }
 
   /// The first sample after k (at p, moving d per sample, in an empty
@@ -180,7 +218,7 @@ struct SliceLookup
       }
       return dq < 0.0f ? (q - lo) / -dq : std::numeric_limits<float>::infinity();
     };
-    const float size = static_cast<float>(1 << BlockShift);
+    const float size = static_cast<float>(1 << shift);
     float steps = std::min(exit(p.x, d.x, (a - reach) * size, (a + reach + 1) * size),
       exit(p.y, d.y, (b - reach) * size, (b + reach + 1) * size));
     if (S == Sampling::Free && nz > 1)
@@ -191,20 +229,15 @@ struct SliceLookup
     return whole >= 1.0f ? k + (whole < 1e8f ? static_cast<int>(whole) : 100000000) : k + 1;
   }
 
-  SLITLIGHT_INLINE float Density(float x, float y) const
+  SLITLIGHT_INLINE float Density(const Cell& c) const
   {
     if (S == Sampling::Nearest)
     {
-      x = std::min(std::max(x, 0.0f), xMax);
-      y = std::min(std::max(y, 0.0f), yMax);
-      return d0[static_cast<size_t>(y + 0.5f) * nx + static_cast<size_t>(x + 0.5f)];
+      return d0[static_cast<size_t>(c.y + 0.5f) * nx + static_cast<size_t>(c.x + 0.5f)];
     }
-    size_t at;
-    float fx, fy;
-    this->Cell(x, y, at, fx, fy);
     auto bilinear = [&](const float* p) {
-      p += at;
-      return Lerp(Lerp(p[0], p[di], fx), Lerp(p[dj], p[dj + di], fx), fy);
+      p += c.at;
+      return Lerp(Lerp(p[0], p[di], c.fx), Lerp(p[dj], p[dj + di], c.fx), c.fy);
     };
     const float a = bilinear(d0);
     return S == Sampling::OnSlice ? a : Lerp(a, bilinear(d1), f);
@@ -213,18 +246,15 @@ struct SliceLookup
 
   /// The interpolated gradient in index units (trilinear between the
   /// plane's two slices, also for nearest-neighbour densities).
-  SLITLIGHT_INLINE glm::vec3 Gradient(float x, float y) const
+  SLITLIGHT_INLINE glm::vec3 Gradient(const Cell& c) const
   {
-    size_t at;
-    float fx, fy;
-    this->Cell(x, y, at, fx, fy);
     auto bilinear = [&](const float* g) {
-      const float* p = g + 3 * at;
+      const float* p = g + 3 * c.at;
       const int i3 = 3 * di, j3 = 3 * dj;
       glm::vec3 r;
-      for (int c = 0; c < 3; ++c)
+      for (int n = 0; n < 3; ++n)
       {
-        r[c] = Lerp(Lerp(p[c], p[i3 + c], fx), Lerp(p[j3 + c], p[j3 + i3 + c], fx), fy);
+        r[n] = Lerp(Lerp(p[n], p[i3 + n], c.fx), Lerp(p[j3 + n], p[j3 + i3 + n], c.fx), c.fy);
       }
       return r;
     };
@@ -297,6 +327,7 @@ void Renderer::Composite(const detail::Plane& plane, const CompositePlane& cp, S
 {
   detail::SliceLookup<S> look;
   look.SetUp(plane);
+  look.SetStep(glm::vec3(view.depthStep * view.dt));
   detail::Shader<H, Positional> shader;
   if (H != Shading::Off)
   {
@@ -334,14 +365,13 @@ void Renderer::Composite(const detail::Plane& plane, const CompositePlane& cp, S
   // One sample: light returned towards the viewer (equations 3-7) is added
   // to the view ray through what lies in front of it, then the view ray is
   // attenuated (ABSORP_PATH2). Returns the density's table index, -1 if empty.
-  auto sample = [&](detail::ViewRay<Acc>& ray, const glm::vec3& p, float u, float t, float incident) {
-    const float x = p.x, y = p.y;
-    if (region && !vol->region.Visible(x, y, S == Sampling::Free ? p.z : plane.z))
+  auto sample = [&](detail::ViewRay<Acc>& ray, const glm::vec3& p, const typename detail::SliceLookup<S>::Cell& c,
+                  float u, float t, float incident) {
+    if (region && !vol->region.Visible(p.x, p.y, S == Sampling::Free ? p.z : plane.z))
     {
       return -1;
     }
-    const float d = look.Density(x, y);
-    const int idx = static_cast<int>(d * scale + 0.5f);
+    const int idx = static_cast<int>(look.Density(c) * scale + 0.5f);
     if (empty[idx])
     {
       return -1; // empty space: nothing absorbed, scattered or reflected
@@ -353,7 +383,7 @@ void Renderer::Composite(const detail::Plane& plane, const CompositePlane& cp, S
       ambient * glm::vec3(rf[0], rf[1], rf[2]);
     if (H != Shading::Off && incident > 0.0f)
     {
-      e += lit * lightColor * shader.Phong(look.Gradient(x, y), u, t, rf, viewAlpha[idx]);
+      e += lit * lightColor * shader.Phong(look.Gradient(c), u, t, rf, viewAlpha[idx]);
     }
     ray.r += ray.T * e.x;
     ray.g += ray.T * e.y;
@@ -381,13 +411,15 @@ void Renderer::Composite(const detail::Plane& plane, const CompositePlane& cp, S
         {
           look.AtZ(p.z);
         }
-        if (look.occ0 && !look.Occupied(p.x, p.y))
+        const auto c = look.Locate(p.x, p.y);
+        const int r = look.occ0 ? look.Radius(c) : 0;
+        if (r > 0)
         {
           // Empty space: the light crosses it unchanged.
-          k = look.PastBlock(p, depthStep, k);
+          k = S == Sampling::Free ? look.PastBlock(p, depthStep, k) : look.Skip(k, r, c);
           continue;
         }
-        const int idx = sample(ray, p, i * du, view.tMin + fk * dt, lightT);
+        const int idx = sample(ray, p, c, i * du, view.tMin + fk * dt, lightT);
         if (I == Incident::AlongView && idx >= 0)
         {
           lightT *= stepT[idx];
@@ -427,11 +459,12 @@ void Renderer::Composite(const detail::Plane& plane, const CompositePlane& cp, S
         {
           look.AtZ(p.z);
         }
-        if (look.occ0 && !look.Occupied(p.x, p.y))
+        const auto c = look.Locate(p.x, p.y);
+        if (look.occ0 && look.Radius(c) > 0)
         {
           continue; // empty space
         }
-        sample(ray, p, u, t, bundle.Light(static_cast<double>(t), static_cast<double>(u)));
+        sample(ray, p, c, u, t, bundle.Light(static_cast<double>(t), static_cast<double>(u)));
       }
       if (!anyOpen)
       {
@@ -456,11 +489,12 @@ void Renderer::Composite(const detail::Plane& plane, const CompositePlane& cp, S
         {
           look.AtZ(p.z);
         }
-        if (look.occ0 && !look.Occupied(x, y))
+        const auto c = look.Locate(x, y);
+        if (look.occ0 && look.Radius(c) > 0)
         {
           continue; // empty space
         }
-        const int idx = static_cast<int>(look.Density(x, y) * scale + 0.5f);
+        const int idx = static_cast<int>(look.Density(c) * scale + 0.5f);
         const float sigma = extinction[idx];
         if (sigma > 0.0f)
         {

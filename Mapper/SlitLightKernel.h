@@ -48,9 +48,62 @@ struct Volume
   bool nearest = false;            // nearest-neighbour instead of (tri)linear interpolation
   // Empty-space skipping: per slice and block of cells (SlitLightVolumePrep.h),
   // EmptyRadius's distances (0: something to sample); null: no skipping.
+  // Tilted planes use the blocks of 2^BlockShift cells (their distances hold
+  // across slices), planes in or between the slices the fine ones.
   const unsigned char* emptyRadius = nullptr;
   int blocks[2] = { 0, 0 };
+  const unsigned char* fineRadius = nullptr;
+  int fineBlocks[2] = { 0, 0 };
 };
+
+/// Turns a slice's bx x by blocks, 0 where occupied and 255 where empty,
+/// into each block's Chebyshev distance in blocks to the nearest occupied
+/// one (at most 255): two chamfer passes over the 8 neighbours.
+inline void ChebyshevRadius(unsigned char* r, int bx, int by)
+{
+  auto relax = [&](int i, int j, int di, int dj) {
+    const int a = i + di, b = j + dj;
+    if (a >= 0 && a < bx && b >= 0 && b < by)
+    {
+      const int via = r[static_cast<size_t>(b) * bx + a] + 1;
+      unsigned char& here = r[static_cast<size_t>(j) * bx + i];
+      here = static_cast<unsigned char>(std::min<int>(here, std::min(via, 255)));
+    }
+  };
+  for (int j = 0; j < by; ++j)
+  {
+    for (int i = 0; i < bx; ++i)
+    {
+      relax(i, j, -1, 0);
+      relax(i, j, -1, -1);
+      relax(i, j, 0, -1);
+      relax(i, j, 1, -1);
+    }
+  }
+  for (int j = by - 1; j >= 0; --j)
+  {
+    for (int i = bx - 1; i >= 0; --i)
+    {
+      relax(i, j, 1, 0);
+      relax(i, j, 1, 1);
+      relax(i, j, 0, 1);
+      relax(i, j, -1, 1);
+    }
+  }
+}
+
+/// Non-empty entries of the tables up to each index: a density range
+/// [lo, hi] is occupied when the count rises across it.
+template <typename TablesT>
+std::vector<int> OccupiedUpTo(const TablesT& tab)
+{
+  std::vector<int> upTo(tab.size + 1, 0);
+  for (int i = 0; i < tab.size; ++i)
+  {
+    upTo[i + 1] = upTo[i] + (tab.empty[i] ? 0 : 1);
+  }
+  return upTo;
+}
 
 /// For each block of each slice (bx x by blocks per slice, from the blocks'
 /// density ranges, min and max interleaved): 0 if some density it
@@ -62,52 +115,40 @@ template <typename TablesT>
 void EmptyRadius(const TablesT& tab, const float* range, int bx, int by, int kBegin, int kEnd,
   unsigned char* radius)
 {
-  // Non-empty entries of the table up to each index: a range is occupied
-  // when the count rises across it.
-  std::vector<int> upTo(tab.size + 1, 0);
-  for (int i = 0; i < tab.size; ++i)
-  {
-    upTo[i + 1] = upTo[i] + (tab.empty[i] ? 0 : 1);
-  }
+  const std::vector<int> upTo = OccupiedUpTo(tab);
   const size_t perSlice = static_cast<size_t>(bx) * by;
   for (size_t b = kBegin * perSlice; b < kEnd * perSlice; ++b)
   {
     const int lo = tab.Index(range[2 * b]), hi = tab.Index(range[2 * b + 1]);
     radius[b] = upTo[hi + 1] - upTo[lo] > 0 ? 0 : 255;
   }
-  // Two chamfer passes per slice (8 neighbours: the Chebyshev distance).
   for (int k = kBegin; k < kEnd; ++k)
   {
+    ChebyshevRadius(radius + k * perSlice, bx, by);
+  }
+}
+
+/// EmptyRadius on the fine blocks (FineShift) of slices [kBegin, kEnd),
+/// their ranges taken straight from the densities: the planes that lie in
+/// the slices skip empty space at this finer grain.
+template <typename TablesT>
+void FineEmptyRadius(const TablesT& tab, const float* density, const int dims[3], int kBegin,
+  int kEnd, unsigned char* radius)
+{
+  const std::vector<int> upTo = OccupiedUpTo(tab);
+  const int bx = BlockCount(dims[0], FineShift), by = BlockCount(dims[1], FineShift);
+  const size_t perSlice = static_cast<size_t>(bx) * by;
+  std::vector<float> range(2 * perSlice);
+  for (int k = kBegin; k < kEnd; ++k)
+  {
+    BlockRanges(density, dims, range.data(), k, k + 1, FineShift, k);
     unsigned char* r = radius + k * perSlice;
-    auto relax = [&](int i, int j, int di, int dj) {
-      const int a = i + di, b = j + dj;
-      if (a >= 0 && a < bx && b >= 0 && b < by)
-      {
-        const int via = r[static_cast<size_t>(b) * bx + a] + 1;
-        unsigned char& here = r[static_cast<size_t>(j) * bx + i];
-        here = static_cast<unsigned char>(std::min<int>(here, std::min(via, 255)));
-      }
-    };
-    for (int j = 0; j < by; ++j)
+    for (size_t b = 0; b < perSlice; ++b)
     {
-      for (int i = 0; i < bx; ++i)
-      {
-        relax(i, j, -1, 0);
-        relax(i, j, -1, -1);
-        relax(i, j, 0, -1);
-        relax(i, j, 1, -1);
-      }
+      const int lo = tab.Index(range[2 * b]), hi = tab.Index(range[2 * b + 1]);
+      r[b] = upTo[hi + 1] - upTo[lo] > 0 ? 0 : 255;
     }
-    for (int j = by - 1; j >= 0; --j)
-    {
-      for (int i = bx - 1; i >= 0; --i)
-      {
-        relax(i, j, 1, 0);
-        relax(i, j, 1, 1);
-        relax(i, j, 0, 1);
-        relax(i, j, -1, 1);
-      }
-    }
+    ChebyshevRadius(r, bx, by);
   }
 }
 

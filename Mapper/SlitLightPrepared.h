@@ -23,6 +23,7 @@ struct Prepared
   vtkMTimeType builtFrom = 0; // the modification time of what it was built from
   bool sobel = false;         // the gradient estimator used
   std::vector<float> blockRange; // per slice and block: min and max density (empty: not built)
+  unsigned long generation = 0;  // counts the rewrites of density (caches built on it compare)
 };
 
 

@@ -95,6 +95,7 @@ bool Reslice(const ImageFrame& frame, double spacing, int threads, double maxVox
   dst.density.assign(op, op + out->GetNumberOfTuples());
   dst.gradient.clear();
   dst.blockRange.clear();
+  ++dst.generation;
   return true;
 }
 } // namespace slitlight

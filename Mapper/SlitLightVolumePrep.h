@@ -63,20 +63,26 @@ inline void CentralDifferences(
 /// square blocks of 2^shift x 2^shift cells; a block's range is the lowest
 /// and highest density of the voxels its cells interpolate (the cells'
 /// corners, so one voxel wider than the block on the far sides).
+/// Blocks of 8 x 8 cells are cheap to keep per volume and carry the view
+/// rays of tilted planes far; 2 x 2 cells (FineShift) leave few empty
+/// samples to planes in the slices.
 constexpr int BlockShift = 3;
+constexpr int FineShift = 1;
 
-inline int BlockCount(int voxels)
+inline int BlockCount(int voxels, int shift = BlockShift)
 {
   const int cells = std::max(voxels - 1, 1);
-  return (cells + (1 << BlockShift) - 1) >> BlockShift;
+  return (cells + (1 << shift) - 1) >> shift;
 }
 
-/// Block ranges (min, max interleaved) of slices [kBegin, kEnd).
-inline void BlockRanges(const float* d, const int dims[3], float* range, int kBegin, int kEnd)
+/// Block ranges (min, max interleaved) of slices [kBegin, kEnd), written
+/// from slice kOut on (by default where they are: range holds all slices).
+inline void BlockRanges(const float* d, const int dims[3], float* range, int kBegin, int kEnd,
+  int shift = BlockShift, int kOut = 0)
 {
   const std::ptrdiff_t nx = dims[0], ny = dims[1];
-  const int bx = BlockCount(dims[0]), by = BlockCount(dims[1]);
-  const int B = 1 << BlockShift;
+  const int bx = BlockCount(dims[0], shift), by = BlockCount(dims[1], shift);
+  const int B = 1 << shift;
   for (std::ptrdiff_t k = kBegin; k < kEnd; ++k)
   {
     const float* slice = d + k * nx * ny;
@@ -95,7 +101,7 @@ inline void BlockRanges(const float* d, const int dims[3], float* range, int kBe
             hi = std::max(hi, slice[j * nx + i]);
           }
         }
-        float* r = range + 2 * ((k * by + b) * bx + a);
+        float* r = range + 2 * (((k - kOut) * by + b) * bx + a);
         r[0] = lo;
         r[1] = hi;
       }

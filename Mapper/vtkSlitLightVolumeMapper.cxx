@@ -113,7 +113,11 @@ struct vtkSlitLightVolumeMapper::Internals
   std::array<double, 8> tablesKey{}; // what the tables were built from
   vtkVolumeProperty* tablesProperty = nullptr;
   slitlight::FrameTables frameTables;
-  std::vector<unsigned char> emptyRadius; // per block: distance to a non-empty one under the tables
+  unsigned long tablesGeneration = 0;  // counts the rebuilds of tables
+  // Empty-space skipping, per block and per fine block: the distance to a
+  // non-empty one under the tables; kept while the volume and tables stand.
+  std::vector<unsigned char> emptyRadius, fineRadius;
+  std::array<unsigned long, 3> skipKey{}; // the volume, its generation, the tables' generation
   vtkNew<vtkFloatArray> rgba;          // the output image's pixels
   std::vector<unsigned char> texture; // what Render() draws
   std::vector<float> coarse;          // the computed pixels at an image sample distance > 1
@@ -312,6 +316,7 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
     }
     impl.source.gradient.clear();
     impl.source.blockRange.clear();
+    ++impl.source.generation;
     std::copy(sampleDims, sampleDims + 3, impl.source.dims);
     impl.source.builtFrom = std::max(scalars->GetMTime(), input->GetMTime());
     impl.scalarsUsed = scalars;
@@ -621,6 +626,7 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
       this->LookupTableSize, step, this->Shadows != 0, impl.tables);
     impl.tablesKey = tablesKey;
     impl.tablesProperty = property;
+    ++impl.tablesGeneration;
   }
 
   slitlight::Volume kv;
@@ -633,18 +639,13 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
   kv.gradient = shade ? volume->gradient.data() : nullptr;
   if (this->EmptySpaceSkipping)
   {
-    if (volume->blockRange.empty())
-    {
-      slitlight::ComputeBlockRanges(*volume, this->NumberOfThreads);
-    }
+    this->UpdateEmptySpace(*volume);
     kv.blocks[0] = slitlight::BlockCount(volume->dims[0]);
     kv.blocks[1] = slitlight::BlockCount(volume->dims[1]);
-    impl.emptyRadius.resize(volume->blockRange.size() / 2);
-    slitlight::ParallelFor(this->NumberOfThreads, 0, volume->dims[2], 8, [&](vtkIdType b, vtkIdType e) {
-      slitlight::EmptyRadius(impl.tables, volume->blockRange.data(), kv.blocks[0], kv.blocks[1],
-        static_cast<int>(b), static_cast<int>(e), impl.emptyRadius.data());
-    });
     kv.emptyRadius = impl.emptyRadius.data();
+    kv.fineBlocks[0] = slitlight::BlockCount(volume->dims[0], slitlight::FineShift);
+    kv.fineBlocks[1] = slitlight::BlockCount(volume->dims[1], slitlight::FineShift);
+    kv.fineRadius = impl.fineRadius.data();
   }
   std::copy(volume->dims, volume->dims + 3, kv.dims);
   kernel.vol = &kv;
@@ -785,6 +786,32 @@ vtkDataArray* vtkSlitLightVolumeMapper::SelectScalars(vtkImageData* input,
     component = chosen;
   }
   return scalars;
+}
+
+void vtkSlitLightVolumeMapper::UpdateEmptySpace(slitlight::Prepared& volume)
+{
+  Internals& impl = *this->Impl;
+  const std::array<unsigned long, 3> key = { static_cast<unsigned long>(reinterpret_cast<uintptr_t>(&volume)),
+    volume.generation, impl.tablesGeneration };
+  if (key == impl.skipKey && !volume.blockRange.empty())
+  {
+    return;
+  }
+  if (volume.blockRange.empty())
+  {
+    slitlight::ComputeBlockRanges(volume, this->NumberOfThreads);
+  }
+  const int bx = slitlight::BlockCount(volume.dims[0]), by = slitlight::BlockCount(volume.dims[1]);
+  impl.emptyRadius.resize(volume.blockRange.size() / 2);
+  impl.fineRadius.resize(static_cast<size_t>(slitlight::BlockCount(volume.dims[0], slitlight::FineShift)) *
+    slitlight::BlockCount(volume.dims[1], slitlight::FineShift) * volume.dims[2]);
+  slitlight::ParallelFor(this->NumberOfThreads, 0, volume.dims[2], 4, [&](vtkIdType b, vtkIdType e) {
+    slitlight::EmptyRadius(impl.tables, volume.blockRange.data(), bx, by, static_cast<int>(b),
+      static_cast<int>(e), impl.emptyRadius.data());
+    slitlight::FineEmptyRadius(impl.tables, volume.density.data(), volume.dims, static_cast<int>(b),
+      static_cast<int>(e), impl.fineRadius.data());
+  });
+  impl.skipKey = key;
 }
 
 bool vtkSlitLightVolumeMapper::SetUpRegion(

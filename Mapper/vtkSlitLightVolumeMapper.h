@@ -61,6 +61,7 @@ class vtkPiecewiseFunction;
 class vtkRayCastImageDisplayHelper;
 namespace slitlight
 {
+struct Prepared;
 struct Region;
 }
 
@@ -388,6 +389,10 @@ protected:
   /// the rendered index to the input's (row-major 4x4s).
   bool SetUpRegion(
     const double sampleToPhysical[16], const double toSource[16], slitlight::Region& region);
+
+  /// The empty-space skipping distances for volume under the current
+  /// tables (rebuilt only when either has changed).
+  void UpdateEmptySpace(slitlight::Prepared& volume);
 
   vtkImageData* Image = nullptr;
   vtkRayCastImageDisplayHelper* DisplayHelper = nullptr;
