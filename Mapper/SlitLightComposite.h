@@ -37,6 +37,13 @@ SLITLIGHT_INLINE float FastExp(float x)
   return p * scale;
 }
 
+/// x clamped to [0, hi], NaN to 0.
+SLITLIGHT_INLINE float ClampTo(float x, float hi)
+{
+  const float lo = x > 0.0f ? x : 0.0f;
+  return lo < hi ? lo : hi;
+}
+
 /// In-plane lookups of the density and its gradient for one plane (for a
 /// tilted plane, in the two slices around the current sample: AtZ).
 template <Sampling S>
@@ -54,7 +61,8 @@ struct SliceLookup
   float xMax = 0.0f, yMax = 0.0f;
   const unsigned char *occ0 = nullptr, *occ1 = nullptr; // the slices' EmptyRadius (null: no skipping)
   int bx = 0;
-  int shift = BlockShift; // of the blocks occ0 and occ1 hold
+  // The blocks occ0 and occ1 hold: tilted planes use the coarse ones.
+  static constexpr int shift = S == Sampling::Free ? BlockShift : FineShift;
 
   void SetUp(const Plane& plane)
   {
@@ -69,7 +77,6 @@ struct SliceLookup
     {
       const unsigned char* radius = S == Sampling::Free ? v.emptyRadius : v.fineRadius;
       const int* count = S == Sampling::Free ? v.blocks : v.fineBlocks;
-      shift = S == Sampling::Free ? BlockShift : FineShift;
       const size_t perSlice = static_cast<size_t>(count[0]) * count[1];
       bx = count[0];
       const int n0 = S == Sampling::Nearest ? (plane.f < 0.5f ? plane.k0 : plane.k1) : plane.k0;
@@ -129,8 +136,8 @@ struct SliceLookup
   SLITLIGHT_INLINE Cell Locate(float x, float y) const
   {
     Cell c;
-    c.x = std::min(std::max(x, 0.0f), xMax);
-    c.y = std::min(std::max(y, 0.0f), yMax);
+    c.x = ClampTo(x, xMax);
+    c.y = ClampTo(y, yMax);
     c.i = std::min(static_cast<int>(c.x), std::max(nx - 2, 0));
     c.j = std::min(static_cast<int>(c.y), std::max(static_cast<int>(yMax) - 1, 0));
     c.fx = c.x - c.i;
@@ -161,7 +168,7 @@ struct SliceLookup
       return per < 0.0f ? ((block - r + 1) * size - q) * per : std::numeric_limits<float>::infinity();
     };
     const float steps = std::min(exit(c.x, perStep.x, a), exit(c.y, perStep.y, b));
-    const float whole = std::floor(steps * (1.0f - 1e-5f) - 1e-4f);
+    const float whole = steps * (1.0f - 1e-5f) - 1e-4f; // (truncated: floor where it counts, >= 1)
     return k + 1 + (whole >= 1.0f ? (whole < 1e8f ? static_cast<int>(whole) : 100000000) : 0);
   }
 
@@ -235,31 +242,37 @@ struct SliceLookup
     {
       return d0[static_cast<size_t>(c.y + 0.5f) * nx + static_cast<size_t>(c.x + 0.5f)];
     }
-    auto bilinear = [&](const float* p) {
-      p += c.at;
-      return Lerp(Lerp(p[0], p[di], c.fx), Lerp(p[dj], p[dj + di], c.fx), c.fy);
-    };
-    const float a = bilinear(d0);
-    return S == Sampling::OnSlice ? a : Lerp(a, bilinear(d1), f);
+    const float a = this->Bilinear(d0, c);
+    return S == Sampling::OnSlice ? a : Lerp(a, this->Bilinear(d1, c), f);
     // (Between and Free: linear between the two slices)
+  }
+
+  SLITLIGHT_INLINE float Bilinear(const float* d, const Cell& c) const
+  {
+    const float* p = d + c.at;
+    return Lerp(Lerp(p[0], p[di], c.fx), Lerp(p[dj], p[dj + di], c.fx), c.fy);
   }
 
   /// The interpolated gradient in index units (trilinear between the
   /// plane's two slices, also for nearest-neighbour densities).
   SLITLIGHT_INLINE glm::vec3 Gradient(const Cell& c) const
   {
-    auto bilinear = [&](const float* g) {
-      const float* p = g + 3 * c.at;
-      const int i3 = 3 * di, j3 = 3 * dj;
-      glm::vec3 r;
-      for (int n = 0; n < 3; ++n)
-      {
-        r[n] = Lerp(Lerp(p[n], p[i3 + n], c.fx), Lerp(p[j3 + n], p[j3 + i3 + n], c.fx), c.fy);
-      }
-      return r;
-    };
-    const glm::vec3 a = bilinear(g0);
-    return S == Sampling::OnSlice ? a : glm::mix(a, bilinear(g1), f);
+    const glm::vec3 a = this->Bilinear3(g0, c);
+    return S == Sampling::OnSlice ? a : glm::mix(a, this->Bilinear3(g1, c), f);
+  }
+
+  /// One slice's gradient at c (named functions, not lambdas: GCC left a
+  /// lambda here out of line).
+  SLITLIGHT_INLINE glm::vec3 Bilinear3(const float* g, const Cell& c) const
+  {
+    const float* p = g + 3 * c.at;
+    const int i3 = 3 * di, j3 = 3 * dj;
+    glm::vec3 r;
+    for (int n = 0; n < 3; ++n)
+    {
+      r[n] = Lerp(Lerp(p[n], p[i3 + n], c.fx), Lerp(p[j3 + n], p[j3 + i3 + n], c.fx), c.fy);
+    }
+    return r;
   }
 };
 

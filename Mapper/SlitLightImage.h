@@ -5,6 +5,8 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <limits>
+#include <vector>
 
 namespace slitlight
 {
@@ -22,9 +24,53 @@ struct ImageGrid
   }
 };
 
+/// No output holds NaN or Inf: NaN is 0, and beyond the float range (an
+/// intensity of 1e38 and more) a value saturates at the largest float.
+inline float Finite(float v)
+{
+  const float big = std::numeric_limits<float>::max();
+  // (comparisons, not std::isfinite: they compile to selects, no branch)
+  const float capped = v > big ? big : v;
+  return capped >= -big ? capped : 0.0f; // NaN and -Inf fail the test
+}
+
+/// Finite() over [begin, end).
+inline void MakeFinite(float* v, std::ptrdiff_t begin, std::ptrdiff_t end)
+{
+  for (std::ptrdiff_t n = begin; n < end; ++n)
+  {
+    v[n] = Finite(v[n]);
+  }
+}
+
+/// Where each full-size column reads the grid: its two grid columns and
+/// the weight of the second (worked out once per frame, not per pixel).
+struct ResampleColumns
+{
+  std::vector<int> x0, x1;
+  std::vector<float> fx;
+
+  void SetUp(const ImageGrid& g, int w)
+  {
+    const int cw = g.width;
+    x0.resize(w);
+    x1.resize(w);
+    fx.resize(w);
+    for (int i = 0; i < w; ++i)
+    {
+      const double x = std::min(std::max((i - g.x0) / g.sx, 0.0), cw - 1.0);
+      x0[i] = std::min(static_cast<int>(x), std::max(cw - 2, 0));
+      x1[i] = std::min(x0[i] + 1, cw - 1);
+      fx[i] = static_cast<float>(x - x0[i]);
+    }
+  }
+};
+
 /// Bilinear resampling of the grid's RGBA image onto full-size rows
-/// [jBegin, jEnd) of a w-pixel-wide image.
-inline void Resample(const float* coarse, const ImageGrid& g, float* out, int w, int jBegin, int jEnd)
+/// [jBegin, jEnd) of a w-pixel-wide image (cols set up for g and w), made
+/// finite.
+inline void Resample(const float* coarse, const ImageGrid& g, const ResampleColumns& cols, float* out,
+  int w, int jBegin, int jEnd)
 {
   const int cw = g.width, ch = g.height;
   for (int j = jBegin; j < jEnd; ++j)
@@ -40,21 +86,18 @@ inline void Resample(const float* coarse, const ImageGrid& g, float* out, int w,
     const int y0 = std::min(static_cast<int>(y), std::max(ch - 2, 0));
     const int y1 = std::min(y0 + 1, ch - 1);
     const float fy = static_cast<float>(y - y0);
+    const float* top = coarse + 4 * static_cast<size_t>(y0) * cw;
+    const float* bottom = coarse + 4 * static_cast<size_t>(y1) * cw;
     for (int i = 0; i < w; ++i)
     {
-      const double x = std::min(std::max((i - g.x0) / g.sx, 0.0), cw - 1.0);
-      const int x0 = std::min(static_cast<int>(x), std::max(cw - 2, 0));
-      const int x1 = std::min(x0 + 1, cw - 1);
-      const float fx = static_cast<float>(x - x0);
-      const float* a = coarse + 4 * (static_cast<size_t>(y0) * cw + x0);
-      const float* b = coarse + 4 * (static_cast<size_t>(y0) * cw + x1);
-      const float* c = coarse + 4 * (static_cast<size_t>(y1) * cw + x0);
-      const float* d = coarse + 4 * (static_cast<size_t>(y1) * cw + x1);
+      const float fx = cols.fx[i];
+      const float *a = top + 4 * cols.x0[i], *b = top + 4 * cols.x1[i];
+      const float *c = bottom + 4 * cols.x0[i], *d = bottom + 4 * cols.x1[i];
       float* o = row + 4 * static_cast<size_t>(i);
       for (int k = 0; k < 4; ++k)
       {
-        const float top = a[k] + (b[k] - a[k]) * fx, bottom = c[k] + (d[k] - c[k]) * fx;
-        o[k] = top + (bottom - top) * fy;
+        const float t = a[k] + (b[k] - a[k]) * fx, u = c[k] + (d[k] - c[k]) * fx;
+        o[k] = Finite(t + (u - t) * fy);
       }
     }
   }

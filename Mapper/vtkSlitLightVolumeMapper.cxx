@@ -121,6 +121,7 @@ struct vtkSlitLightVolumeMapper::Internals
   vtkNew<vtkFloatArray> rgba;          // the output image's pixels
   std::vector<unsigned char> texture; // what Render() draws
   std::vector<float> coarse;          // the computed pixels at an image sample distance > 1
+  slitlight::ResampleColumns resampleColumns; // how the full-size image reads them
   std::vector<float> depth;           // the depth buffer at the computed pixels
 
 };
@@ -697,39 +698,38 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
   RowFunctor rows;
   rows.renderer = &kernel;
   rows.rgba = fullSize ? rgba->GetPointer(0) : impl.coarse.data();
-  std::fill(rows.rgba, rows.rgba + 4 * static_cast<size_t>(cw) * ch, 0.0f);
   this->InvokeEvent(vtkCommand::StartEvent, nullptr);
   const int chunks = std::min(ch, 8); // few barriers: rows differ in cost
   vtkRenderWindow* renWin = ren->GetRenderWindow();
   this->LastRenderAborted = false;
+  int done = 0; // rows rendered (each row clears its own pixels first)
   for (int c = 0; c < chunks && !this->LastRenderAborted; ++c)
   {
-    const int first = static_cast<int>(static_cast<long long>(ch) * c / chunks);
     const int last = static_cast<int>(static_cast<long long>(ch) * (c + 1) / chunks);
-    slitlight::ParallelFor(this->NumberOfThreads, first, last, 1, rows);
+    slitlight::ParallelFor(this->NumberOfThreads, done, last, 1, rows);
+    done = last;
     double progress = static_cast<double>(last) / ch;
     this->InvokeEvent(vtkCommand::ProgressEvent, &progress);
     this->LastRenderAborted = renWin && c + 1 < chunks && renWin->CheckAbortStatus();
   }
-  if (!fullSize)
+  // An aborted render leaves the rows it did not reach empty.
+  std::fill(rows.rgba + 4 * static_cast<size_t>(cw) * done, rows.rgba + 4 * static_cast<size_t>(cw) * ch, 0.0f);
+  // No output ever holds NaN or Inf (slitlight::Finite).
+  float* out = rgba->GetPointer(0);
+  if (fullSize)
   {
-    float* out = rgba->GetPointer(0);
+    slitlight::ParallelFor(this->NumberOfThreads, 0, 4 * static_cast<vtkIdType>(width) * height, 65536,
+      [&](vtkIdType b, vtkIdType e) { slitlight::MakeFinite(out, b, e); });
+  }
+  else
+  {
+    impl.resampleColumns.SetUp(grid, width);
     slitlight::ParallelFor(this->NumberOfThreads, 0, height, 16, [&](vtkIdType b, vtkIdType e) {
-      slitlight::Resample(impl.coarse.data(), grid, out, width, static_cast<int>(b), static_cast<int>(e));
+      slitlight::Resample(impl.coarse.data(), grid, impl.resampleColumns, out, width, static_cast<int>(b),
+        static_cast<int>(e));
     });
   }
   this->InvokeEvent(vtkCommand::EndEvent, nullptr);
-
-  // No output ever holds NaN or Inf: NaN is 0, and beyond the float range
-  // (an intensity of 1e38 and more) a pixel saturates at the largest float.
-  float* px = rgba->GetPointer(0);
-  for (vtkIdType n = 0; n < 4 * static_cast<vtkIdType>(width) * height; ++n)
-  {
-    if (!std::isfinite(px[n]))
-    {
-      px[n] = px[n] > 0.0f ? std::numeric_limits<float>::max() : 0.0f;
-    }
-  }
   timer->StopTimer();
   this->LastRenderTime = timer->GetElapsedTime();
   return this->Image;
