@@ -730,6 +730,21 @@ private:
     }
   }
 
+  /// Before the first line aFirst of a sweep from the slit aL, the rays
+  /// cross the partial step from the slit, absorbed as every step is: by
+  /// the line before, at aFirst - dir step (here on the far side of the
+  /// slit, within a step of it). Without it the image jumped by a step's
+  /// absorption as the slit crossed a line of samples.
+  void AbsorbFromSlit(RayBundle& rays, const detail::Plane& plane, const glm::dvec3& base,
+    double aL, double aFirst, double step, int dir, bool alongDepth) const
+  {
+    const double partial = dir * (aFirst - aL);
+    if (partial > 0.0 && partial <= step * (1.0 + 1e-9))
+    {
+      this->Absorb(rays, plane, base, aFirst - dir * step, partial, alongDepth);
+    }
+  }
+
   /// Equation 2 for light ray r crossing density d (d < 0: outside).
   void AbsorbRay(RayBundle& rays, int r, float d, double step) const
   {
@@ -883,6 +898,7 @@ private:
           // The first depth row beyond the slit, in the sweep's direction.
           kFirst = dir > 0 ? std::max(0, static_cast<int>(std::floor((tL - view.tMin) / dt)) + 1)
                            : std::min(nT - 1, static_cast<int>(std::ceil((tL - view.tMin) / dt)) - 1);
+          this->AbsorbFromSlit(rays, plane, base, tL, view.tMin + kFirst * dt, dt, dir, true);
         }
         for (int k = kFirst; k >= 0 && k < nT; k += dir)
         {
@@ -937,6 +953,10 @@ private:
         const int iFirst = pos ? (dir > 0 ? std::max(iLo, static_cast<int>(std::floor(uL / du)) + 1)
                                           : std::min(iHi, static_cast<int>(std::ceil(uL / du)) - 1))
                                : (dir > 0 ? iLo : iHi);
+        if (pos)
+        {
+          this->AbsorbFromSlit(rays, plane, base, uL, iFirst * du, du, dir, false);
+        }
         for (int i = iFirst; i >= iLo && i <= iHi; i += dir)
         {
           const double u = i * du;

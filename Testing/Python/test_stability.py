@@ -207,23 +207,26 @@ def test_one_voxel_spike_is_symmetric_and_finite():
     ("in front", (20.0, -10.0, 6.0)),
     ("on the front face", (20.0, 0.0, 6.0)),
     ("on the side face", (0.0, 12.0, 6.0)),
-    # Known, and bounded by one step's absorption (docs/stability.md): a slit
-    # inside the volume starts its sweeps at the first line beyond it, so
-    # the partial step between the slit and that line is not absorbed, and
-    # that step jumps from 0 to 1 as the slit crosses a line of samples (or,
-    # for the sweeps along the columns, a column).
-    pytest.param("inside", (16.0, 16.0, 6.0), marks=pytest.mark.xfail(
-        strict=True, reason="the slit's first partial step jumps at a line of samples")),
+    # The sweeps start at the first line beyond the slit and absorb the
+    # partial step to it first (it jumped by a step's absorption, 0.019,
+    # as the slit crossed a line of samples or a column).
+    ("inside", (16.0, 16.0, 6.0)),
+    ("inside, on a column", (16.0, 16.3, 6.0)),
+    ("inside, on a line", (16.3, 16.0, 6.0)),
     ("on the back face", (10.0, 31.0, 6.0)),
-    pytest.param("behind, on a column", (10.0, 40.0, 6.0), marks=pytest.mark.xfail(
-        strict=True, reason="the slit's first partial step jumps at a column")),
+    ("behind, on a column", (10.0, 40.0, 6.0)),
 ])
 def test_light_exactly_on_voxel_centres_is_continuous(where, position):
     # Integer x and y put the slit exactly on a column and a line of samples
     # (and on the volume's faces): it renders as a light a hair away does,
-    # no decision flips at the exact position.
+    # no decision flips at the exact position. (Measured at most 8.5e-4,
+    # inside: a sample on a wedge's diagonal through the slit changes sweep;
+    # else 2e-7.) The threshold is 0.29, not 0.3: from a slit on a column,
+    # light rays cross the lines exactly half-way between voxels, where the
+    # circle's edge interpolates to 0.3 = 0.6 / 2, and a step function's
+    # edge flips with rounding (0.0087, nothing to do with the slit).
     def render(offset):
-        prop = step_property(threshold=0.3, opacity=0.3, unit=1.0, shade=True)
+        prop = step_property(threshold=0.29, opacity=0.3, unit=1.0, shade=True)
         s = Scene(symmetric_volume(), prop, 48, 16)
         positional(s.ren, (position[0] + offset, position[1] + offset, position[2]))
         return s.render()
