@@ -788,7 +788,8 @@ private:
     }
     sLo = std::max(sLo, -maxSlope);
     sHi = std::min(sHi, maxSlope);
-    rays.Diverging(tL, uL, sLo, std::max(sHi, sLo), aFar, view.du * opt.lightRaySpacing);
+    rays.Diverging(tL, uL, sLo, std::max(sHi, sLo), aFar, view.du * opt.lightRaySpacing,
+      { view.tMin, uLo, 0.5 * (uLo + uHi) });
   }
 
   /// Maximum, minimum or average density along each view ray, mapped
@@ -948,7 +949,8 @@ private:
           }
           sLo = std::max(sLo, -1.0);
           sHi = std::min(sHi, 1.0);
-          rays.Diverging(uL, tL, sLo, std::max(sLo, sHi), aFar, dt * opt.lightRaySpacing);
+          rays.Diverging(uL, tL, sLo, std::max(sLo, sHi), aFar, dt * opt.lightRaySpacing,
+            { iLo * du, tLo, 0.5 * (tLo + tHi) });
         }
         const int iFirst = pos ? (dir > 0 ? std::max(iLo, static_cast<int>(std::floor(uL / du)) + 1)
                                           : std::min(iHi, static_cast<int>(std::ceil(uL / du)) - 1))

@@ -253,7 +253,7 @@ void Renderer::FanRow(const Fan& fan, float* out, Scratch& s) const
           hi = std::max(hi, (u - uL) / (t - tL));
         }
       }
-      rays.Diverging(tL, uL, lo, hi, f.tMax, spacing);
+      rays.Diverging(tL, uL, lo, hi, f.tMax, spacing, { f.tMin, uLo, 0.5 * (uLo + uHi) });
     }
     else
     {

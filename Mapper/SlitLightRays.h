@@ -72,24 +72,37 @@ struct RayBundle
   {
     diverging = false;
     slope = s;
-    const double anchor = bLo - s * aLo; // ray 0's start, before shifting by whole steps
     const double lo = bLo - std::max(s * aLo, s * aHi), hi = bHi - std::min(s * aLo, s * aHi);
-    const int mLo = static_cast<int>(std::floor((lo - anchor) / step + 1e-9)) - 1;
-    const int mHi = static_cast<int>(std::ceil((hi - anchor) / step - 1e-9)) + 1;
-    spacing = step;
-    first = anchor + mLo * step;
-    count = std::max(2, mHi - mLo + 1);
-    this->Reset();
+    this->Cover(bLo - s * aLo, lo, hi, step); // ray 0's start, before shifting by whole steps
   }
+
+  /// The lines of a sweep's grid: the first line aLo, the first and the
+  /// middle b on it (bLo, bMid).
+  struct Grid
+  {
+    double aLo, bLo, bMid;
+  };
 
   /// Rays from the slit (a0, b0) with slopes in [sLo, sHi], spaced so that
   /// neighbouring rays are at most `step` apart on the farthest line aFar.
-  void Diverging(double a0, double b0, double sLo, double sHi, double aFar, double step)
+  /// They are placed as Parallel places the rays of the slit's slope to the
+  /// middle of aFar: one crosses aFar where such a ray anchored on the grid
+  /// would. A far slit's rays so tend to a directional light's, continuously
+  /// in its position (placed about the slit's middle slope instead, their
+  /// shadow edges stayed up to 0.6 of a ray spacing off at any distance).
+  void Diverging(
+    double a0, double b0, double sLo, double sHi, double aFar, double step, const Grid& g)
   {
     diverging = true;
     aL = a0;
     bL = b0;
-    this->Spread(sLo, sHi, step / std::max(std::abs(aFar - a0), step));
+    const double h = step / std::max(std::abs(aFar - a0), step);
+    const double toward = (g.bMid - b0) / (aFar - a0);
+    const double phase = g.bLo + (aFar - g.aLo) * toward;
+    const double mid = 0.5 * (sLo + sHi);
+    const double anchor = (phase - b0) / (aFar - a0); // the slope of the ray through it
+    // (no line beyond the slit, aFar = a0: about the middle)
+    this->Cover(std::isfinite(anchor) ? mid + std::remainder(anchor - mid, h) : mid, sLo, sHi, h);
   }
 
   /// Parallel rays along the a axis, one per column from b0, step apart.
@@ -105,14 +118,15 @@ struct RayBundle
   }
 
 private:
-  /// Rays spaced `step` apart over [lo, hi] and one beyond each end, placed
-  /// symmetrically about the middle (a symmetric scene stays symmetric).
-  void Spread(double lo, double hi, double step)
+  /// Rays at anchor + m step for every whole m covering [lo, hi], and one
+  /// beyond each end.
+  void Cover(double anchor, double lo, double hi, double step)
   {
-    const int half = static_cast<int>(std::ceil(0.5 * (hi - lo) / step - 1e-9)) + 1;
+    const int mLo = static_cast<int>(std::floor((lo - anchor) / step + 1e-9)) - 1;
+    const int mHi = static_cast<int>(std::ceil((hi - anchor) / step - 1e-9)) + 1;
     spacing = step;
-    first = 0.5 * (lo + hi) - half * step;
-    count = 2 * half + 1;
+    first = anchor + mLo * step;
+    count = std::max(2, mHi - mLo + 1);
     this->Reset();
   }
 

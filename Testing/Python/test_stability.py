@@ -265,17 +265,24 @@ def test_far_positional_light_tends_to_the_directional_image():
         row = img[3, :, 0]
         return np.array(edges(row[28:50], row[50], 0.0))
 
-    ref_edges = shadow_edges
-
-    assert len(shadow_edges(ref)) == 2
-    # Near, the shadow is magnified; far, its edges come within the ray
-    # spacing (the positional rays are one column apart, interpolated) of
-    # the directional ones.
+    ref_edges = shadow_edges(ref)
+    assert len(ref_edges) == 2
+    # Near, the shadow is magnified; far, the slit's rays tend to the
+    # directional light's (placed alike on the grid, RayBundle::Diverging):
+    # the edges differ by the rays' divergence across the volume, about
+    # width x depth / distance. Measured 0.079, 7.4e-3 and 7.3e-4 px at 1e4,
+    # 1e5 and 1e6 (the rays used to be placed about the slit's middle
+    # slope: up to 0.6 px off at any distance).
     near = shadow_edges(far(30.0))
-    assert len(near) == 2 and near[1] - ref_edges(ref)[1] > 2.0
+    assert len(near) == 2 and near[1] - ref_edges[1] > 2.0
     for r in (1e4, 1e5, 1e6):
-        assert np.abs(shadow_edges(far(r)) - ref_edges(ref)).max() < 0.65
-    for r in (1e9, 1e20, 1e100):  # beyond 1e6 volume sizes: exactly the directional light
+        assert np.abs(shadow_edges(far(r)) - ref_edges).max() < 1e3 / r
+    # Beyond 1e6 volume diagonals the light is the directional one: just
+    # before, the image is already that to 1e-5 (measured 3.3e-6).
+    b = d.vol.GetMapper().GetInput().GetBounds()
+    switch = 1e6 * math.sqrt(sum((b[2 * i + 1] - b[2 * i]) ** 2 for i in range(3)))
+    np.testing.assert_allclose(far(0.99 * switch), ref, atol=1e-5)
+    for r in (1.01 * switch, 1e9, 1e20, 1e100):  # exactly the directional light
         np.testing.assert_allclose(far(r), ref, atol=1e-6)
 
 
