@@ -297,6 +297,15 @@ SLITLIGHT_INLINE float Lerp(float a, float b, float f)
   return a + (b - a) * f;
 }
 
+/// How far beyond its samples the volume reaches along an axis of n
+/// samples: a lone sample is drawn one voxel thick (+-0.5), so that a slice
+/// or a sheet seen edge-on shows (VTK's GPU mapper gives it no thickness,
+/// the fixed-point one draws nothing); else the samples' own extent.
+inline double LoneHalf(int n)
+{
+  return n > 1 ? 0.0 : 0.5;
+}
+
 /// One slice plane, interpolated between the two nearest slices.
 struct Plane
 {
@@ -311,7 +320,8 @@ struct Plane
   {
     const int nx = vol->dims[0], ny = vol->dims[1];
     const double eps = 1e-6; // rounding at the volume's faces
-    if (!(x >= -eps && y >= -eps && x <= nx - 1 + eps && y <= ny - 1 + eps))
+    const double ex = eps + LoneHalf(nx), ey = eps + LoneHalf(ny);
+    if (!(x >= -ex && y >= -ey && x <= nx - 1 + ex && y <= ny - 1 + ey))
     {
       return -1.0f;
     }
@@ -587,18 +597,19 @@ private:
     double lo = view.tMin, hi = view.tMax;
     for (int a = 0; a < (view.tilted ? 3 : 2); ++a)
     {
-      const double maxIdx = vol->dims[a] - 1;
+      const double minIdx = -detail::LoneHalf(vol->dims[a]);
+      const double maxIdx = vol->dims[a] - 1 - minIdx;
       const double dir = view.depthStep[a];
       if (std::abs(dir) < 1e-300)
       {
-        if (p[a] < -1e-6 || p[a] > maxIdx + 1e-6)
+        if (p[a] < minIdx - 1e-6 || p[a] > maxIdx + 1e-6)
         {
           lo = 1.0;
           hi = 0.0;
         }
         continue;
       }
-      double t0 = (0.0 - p[a]) / dir, t1 = (maxIdx - p[a]) / dir;
+      double t0 = (minIdx - p[a]) / dir, t1 = (maxIdx - p[a]) / dir;
       if (t0 > t1)
       {
         std::swap(t0, t1);
@@ -1036,8 +1047,8 @@ private:
   {
     const int nz = vol->dims[2];
     // Rounding at the end slices (1e-6, as Density's faces: an origin of 1e7
-    // puts the top row 2e-9 outside); a lone slice is seen half a voxel deep.
-    const double tol = nz > 1 ? 1e-6 : 0.5;
+    // puts the top row 2e-9 outside); a lone slice is one voxel thick.
+    const double tol = 1e-6 + detail::LoneHalf(nz);
     if (!(z >= -tol && z <= nz - 1 + tol))
     {
       return false;

@@ -126,8 +126,8 @@ inline bool Renderer::FanSetUp(int j, Fan& fan, Scratch& s) const
     double lo = f.tMin, hi = f.tMax;
     for (int a = 0; a < 3; ++a)
     {
-      const double maxIdx = vol->dims[a] - 1 + (vol->dims[a] == 1 ? 0.5 : 0.0);
-      const double minIdx = vol->dims[a] == 1 ? -0.5 : 0.0;
+      const double minIdx = -detail::LoneHalf(vol->dims[a]);
+      const double maxIdx = vol->dims[a] - 1 - minIdx;
       if (std::abs(dir[a]) < 1e-300)
       {
         if (eye[a] < minIdx || eye[a] > maxIdx)

@@ -401,6 +401,44 @@ def test_sheet_one_voxel_thick_renders_from_the_side_and_obliquely():
     assert np.isfinite(s.render()).all()
 
 
+@pytest.mark.parametrize("view", ["direct", "perspective", "tilted in place"])
+@pytest.mark.parametrize("lone", ["x", "z"])
+def test_lone_sample_is_one_voxel_thick_edge_on(lone, view):
+    # One sample across x (a 1 x N x M sheet) or z (one slice), seen edge-on
+    # along y: drawn one voxel thick (+-0.5), as the perspective path always
+    # drew it, so the pixel line at a quarter voxel off the samples shows
+    # with the 8 samples along y (it used to be zero thick across x, shown
+    # only where a pixel column passed within 1e-6 of it). VTK's GPU mapper
+    # gives it no thickness (invisible edge-on), the fixed-point mapper draws
+    # no 1-thick volume at all (docs/stability.md).
+    shape = (8, 8, 1) if lone == "x" else (1, 8, 8)
+    a = volume_from_array(np.ones(shape, np.float32))
+    b = a.GetBounds()
+    centre = [(b[0] + b[1]) / 2, (b[2] + b[3]) / 2, (b[4] + b[5]) / 2]
+    centre[0 if lone == "x" else 2] += 0.25  # pixel centres at -0.25 and 0.75 across the sheet
+    s = Scene(a, step_property(threshold=0.5, opacity=0.5, unit=1.0), 16, 16, centre=centre)
+    if view == "perspective":
+        s.cam.ParallelProjectionOff()
+        s.cam.SetViewAngle(math.degrees(2 * math.atan(8.0 / 1000.0)))
+    elif view == "tilted in place":
+        s.mapper.SetResliceObliqueViews(0)
+        s.cam.Elevation(20.0 if lone == "x" else 0.0)  # the x sheet stays edge-on
+        s.cam.Azimuth(0.0 if lone == "x" else 20.0)    # so does the lone slice
+        s.cam.OrthogonalizeViewUp()
+    img = s.render()
+    covered = img[..., 3] > 0
+    line = covered.any(axis=0) if lone == "x" else covered.any(axis=1)
+    assert line.sum() == 1 and line[7]  # the pixel line at -0.25, not the one at 0.75
+    alpha = img[..., 3][covered]
+    if view == "direct":
+        np.testing.assert_allclose(alpha, 1 - 0.5 ** 8, rtol=1e-6)
+    else:
+        # 6 to 8 samples per ray (measured: the perspective rows' fans, or
+        # tilted planes, place the samples otherwise), fewer where a ray
+        # leaves through the sheet's top or bottom edge
+        assert 1 - 0.5 ** 6 - 1e-6 <= np.median(alpha) <= 1 - 0.5 ** 8 + 1e-6
+
+
 @pytest.mark.parametrize("size", [(1, 64), (64, 1), (256, 2)])
 def test_extreme_image_aspect_ratios_render(size):
     s = Scene(symmetric_volume(), step_property(threshold=0.3, opacity=0.3, unit=1.0, shade=True), *size)
