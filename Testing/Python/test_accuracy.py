@@ -23,10 +23,13 @@ AZIMUTH = 10.0
 class Scene:
     """The phantom, the paper's property and a renderer; renders with a preset and settings."""
 
-    def __init__(self, elevation=0.0, light=None):
+    def __init__(self, elevation=0.0, light=None, volume=None):
         n = 48
-        self.image = scenes.phantom((n, n, n), (1.0, 1.0, 1.0))
-        self.prop, _ = scenes.paper_property(scenes.PHANTOM_SOFT_TISSUE, shade=True)
+        if volume is None:
+            self.image = scenes.phantom((n, n, n), (1.0, 1.0, 1.0))
+            self.prop, _ = scenes.paper_property(scenes.PHANTOM_SOFT_TISSUE, shade=True)
+        else:
+            self.image, self.prop = volume
         self.ren, self.win = scenes.make_renderer(SIZE, SIZE)
         self.vol, self.mapper = scenes.volume_actor(self.image, self.prop)
         self.ren.AddVolume(self.vol)
@@ -97,6 +100,58 @@ def test_error_falls_as_the_step_is_refined(scene, reference):
     orders = [math.log2(errors[i] / errors[i + 1]) for i in range(len(errors) - 1)]
     assert all(errors[i + 1] < errors[i] for i in range(len(errors) - 1)), errors
     assert min(orders) >= MIN_ORDER, f"errors {errors}, orders {orders}"
+
+
+def smooth_blob(n=48):
+    """A Gaussian blob (sigma 9 voxels) less 0.05, clipped at 0: nothing at
+    the volume's faces, so the image has no edge; opacity 0.2 x density,
+    shaded (Diffuse 0.7, Specular 0.3, power 10)."""
+    from vtkmodules.vtkCommonDataModel import vtkImageData, vtkPiecewiseFunction
+    from vtkmodules.vtkRenderingCore import vtkColorTransferFunction, vtkVolumeProperty
+    from vtkmodules.util.numpy_support import numpy_to_vtk
+
+    z, y, x = np.mgrid[0:n, 0:n, 0:n].astype(np.float64)
+    c = (n - 1) / 2.0
+    blob = np.exp(-((x - c) ** 2 + (y - c) ** 2 + (z - c) ** 2) / (2 * 9.0 ** 2))
+    image = vtkImageData()
+    image.SetDimensions(n, n, n)
+    image.GetPointData().SetScalars(numpy_to_vtk(np.clip(blob - 0.05, 0.0, None).astype(np.float32).ravel(), deep=1))
+    prop = vtkVolumeProperty()
+    opacity, colour = vtkPiecewiseFunction(), vtkColorTransferFunction()
+    opacity.AddPoint(0.0, 0.0)
+    opacity.AddPoint(1.0, 0.2)
+    colour.AddRGBPoint(0.0, 1.0, 1.0, 1.0)
+    colour.AddRGBPoint(1.0, 1.0, 1.0, 1.0)
+    prop.SetScalarOpacity(opacity)
+    prop.SetColor(colour)
+    prop.SetInterpolationTypeToLinear()
+    prop.ShadeOn()
+    prop.SetAmbient(0.0)
+    prop.SetDiffuse(0.7)
+    prop.SetSpecular(0.3)
+    prop.SetSpecularPower(10.0)
+    return image, prop
+
+
+# The plane spacing: ImageSampleDistance h computes every h-th image row
+# (one slice plane each) and column, resampled bilinearly onto the pixels;
+# h = 1 is the reference's. Measured RMS against the reference at h = 8, 4, 2:
+# smooth blob 1.64e-02, 4.59e-03, 1.39e-03 (orders 1.83, 1.72: towards the
+# bilinear resampling's 2; 1.83, 1.69 with a positional light in front); the
+# phantom, whose error sits on its edges (a band h wide, so RMS ~ h^(1/2)),
+# 8.70e-02, 5.52e-02, 3.72e-02 (orders 0.66, 0.57). Bounds: three quarters
+# of the smallest order.
+PLANE_SPACINGS = (8.0, 4.0, 2.0)
+
+
+@pytest.mark.parametrize("volume, min_order", [("smooth blob", 1.25), ("phantom", 0.4)])
+def test_error_falls_as_the_plane_spacing_is_refined(volume, min_order):
+    sc = Scene(volume=smooth_blob() if volume == "smooth blob" else None)
+    ref = sc.render(sc.mapper.PRESET_REFERENCE)
+    errors = [rms(sc.render(sc.mapper.PRESET_REFERENCE, ImageSampleDistance=h), ref) for h in PLANE_SPACINGS]
+    orders = [math.log2(errors[i] / errors[i + 1]) for i in range(len(errors) - 1)]
+    assert all(errors[i + 1] < errors[i] for i in range(len(errors) - 1)), errors
+    assert min(orders) >= min_order, f"errors {errors}, orders {orders}"
 
 
 # Measured RMS against the reference: fast 3.58e-02, balanced 3.45e-02,
