@@ -726,10 +726,18 @@ private:
   /// Follows every ray of the bundle across the line a of a sweep: each ray
   /// is absorbed by the voxel it crosses there (equation 2), over its own
   /// path length to the next line. alongDepth: the lines are depth rows.
+  /// Only the rays within the plane's samples (and a column and a step
+  /// beyond, where a corner of the volume may lie between samples) can meet
+  /// a voxel: the others are left alone. (A slit inside a long, thin volume
+  /// has thousands of rays, of which a few cross its columns at each line:
+  /// 2 x 2 x 4000 voxels took 12 s a frame.)
   void Absorb(RayBundle& rays, const detail::Plane& plane, const glm::dvec3& base, double a,
     double step, bool alongDepth) const
   {
-    for (int r = 0; r < rays.count; ++r)
+    const double margin = view.du + view.dt;
+    int rLo, rHi;
+    rays.Band(a, rays.bandLo - margin, rays.bandHi + margin, rLo, rHi);
+    for (int r = rLo; r <= rHi; ++r)
     {
       if (rays.T[r] <= 0.0f)
       {
@@ -772,6 +780,8 @@ private:
   void DepthRays(RayBundle& rays, int dir, int iLo, int iHi, double maxSlope) const
   {
     const double uLo = iLo * view.du, uHi = iHi * view.du;
+    rays.bandLo = uLo;
+    rays.bandHi = uHi;
     if (!light.positional)
     {
       const double s = light.direction.x / light.direction.y;
@@ -929,6 +939,8 @@ private:
       if (pos || dir * light.direction.x > std::abs(light.direction.y))
       {
         const double tLo = view.tMin, tHi = view.tMin + (nT - 1) * dt;
+        rays.bandLo = tLo;
+        rays.bandHi = tHi;
         if (!pos)
         {
           rays.Parallel(light.direction.y / light.direction.x, iLo * du, iHi * du, tLo, tHi,

@@ -26,6 +26,7 @@ struct RayBundle
   double slope = 0.0;
   double first = 0.0, spacing = 1.0;
   int count = 0;
+  double bandLo = 0.0, bandHi = 0.0; // the b the plane's samples span (set by the sweep)
   std::vector<float> T;           // ABSORP_PATH1[r]
   std::vector<float> pathPerStep; // sqrt(1 + slope^2): ray r's path per unit step along a
 
@@ -38,23 +39,49 @@ struct RayBundle
     return diverging ? bL + (a - aL) * (first + r * spacing) : first + r * spacing + a * slope;
   }
 
+  /// True on the slit's own line, where every diverging ray is at bL.
+  bool AtSlit(double a) const { return diverging && std::abs(a - aL) < 1e-12; }
+
+  /// The (fractional) index of the ray through (a, b), off the slit's line.
+  double Index(double a, double b) const
+  {
+    return ((diverging ? (b - bL) / (a - aL) : b - a * slope) - first) / spacing;
+  }
+
+  /// The rays [rLo, rHi] that cross the line a within [bLo, bHi], and one
+  /// beyond each end (all of them on the slit's line when bL is within).
+  void Band(double a, double bLo, double bHi, int& rLo, int& rHi) const
+  {
+    rLo = 0;
+    rHi = count - 1;
+    if (this->AtSlit(a))
+    {
+      if (!(bL >= bLo && bL <= bHi))
+      {
+        rHi = -1;
+      }
+      return;
+    }
+    double c0 = this->Index(a, bLo), c1 = this->Index(a, bHi);
+    if (c0 > c1)
+    {
+      std::swap(c0, c1);
+    }
+    // (clamped in double first: a ray index far outside [0, count) does not fit an int)
+    rLo = static_cast<int>(std::floor(std::max(c0, -1.0))) - 1;
+    rHi = static_cast<int>(std::ceil(std::min(c1, static_cast<double>(count)))) + 1;
+    rLo = std::max(rLo, 0);
+    rHi = std::min(rHi, count - 1);
+  }
+
   /// The light reaching (a, b): interpolated between the two nearest rays.
   float Light(double a, double b) const
   {
-    double c;
-    if (diverging)
+    if (this->AtSlit(a))
     {
-      const double da = a - aL;
-      if (std::abs(da) < 1e-12)
-      {
-        return 1.0f; // at the slit itself
-      }
-      c = ((b - bL) / da - first) / spacing;
+      return 1.0f; // at the slit itself
     }
-    else
-    {
-      c = (b - a * slope - first) / spacing;
-    }
+    double c = this->Index(a, b);
     c = std::min(std::max(c, 0.0), static_cast<double>(count - 1));
     const int r = std::min(static_cast<int>(c), std::max(count - 2, 0));
     const float f = static_cast<float>(c - r);
