@@ -26,10 +26,19 @@ struct Region
   // Clipping planes in source index space: visible where dot(n, q) + d >= 0.
   int clipCount = 0;
   glm::dvec4 clip[6];
+  // A resliced volume's padding (outside the source's index box [lo, hi])
+  // is absent too: it holds the density 0, which the transfer functions
+  // may well show (a constant volume, or opacity at the window's minimum).
+  bool box = false;
+  glm::dvec3 boxLo{ 0.0 }, boxHi{ 0.0 };
 
   bool Visible(double x, double y, double z) const
   {
     const glm::dvec3 q = toSource * glm::dvec3(x, y, z) + toSourceOffset;
+    if (box && !(glm::all(glm::greaterThanEqual(q, boxLo)) && glm::all(glm::lessThanEqual(q, boxHi))))
+    {
+      return false;
+    }
     if (cropping)
     {
       const glm::dvec3 p = toPhysical * q + toPhysicalOffset;

@@ -628,6 +628,19 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
   {
     return nullptr;
   }
+  if (volume != &impl.source && !impl.tables.empty[impl.tables.Index(0.0f)])
+  {
+    // The reslice's padding would show (density 0 is not empty): only the
+    // source's box is there. (Else the padding is empty anyway, for free.)
+    kv.region.active = true;
+    kv.region.box = true;
+    for (int a = 0; a < 3; ++a)
+    {
+      const double half = slitlight::detail::LoneHalf(impl.source.dims[a]) + 1e-6;
+      kv.region.boxLo[a] = -half;
+      kv.region.boxHi[a] = impl.source.dims[a] - 1 + half;
+    }
+  }
   kv.density = volume->density.data();
   kv.nearest = property->GetInterpolationType() == VTK_NEAREST_INTERPOLATION;
   kv.gradient = shade ? volume->gradient.data() : nullptr;

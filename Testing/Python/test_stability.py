@@ -462,6 +462,75 @@ def test_extreme_volume_aspect_ratio_renders_along_the_slice_axis():
     assert len(errors.messages) == 1 and "reslices" in errors.messages[0]
 
 
+def rod_render(dims, preset, view, light):
+    """A constant rod of dims (x, y, z) with a preset (tilted planes in
+    place), 4 pixels per unit: its mapper, image (or None) and errors."""
+    a = volume_from_array(np.ones(dims[::-1], np.float32))
+    s = Scene(a, step_property(threshold=0.5, opacity=0.2, unit=1.0, shade=True), 32, 32)
+    m = s.mapper
+    m.SetPreset(getattr(m, "PRESET_" + preset))
+    s.cam.SetParallelScale(4.0)
+    if view == "azimuth 30":
+        s.cam.Azimuth(30.0)
+    elif view == "elevation 30":
+        s.cam.Elevation(30.0)
+        s.cam.OrthogonalizeViewUp()
+    elif view == "perspective":
+        s.cam.ParallelProjectionOff()
+        s.cam.SetViewAngle(math.degrees(2 * math.atan(4.0 / 1000.0)))
+    s.cam.SetClippingRange(1.0, 1e4)
+    if light == "positional":
+        positional(s.ren, (s.centre[0] + 3.0, s.centre[1] - 20.0, s.centre[2] + 2.0))
+    errors = Errors(m)
+    out = m.RenderToImage(s.ren, s.vol)
+    return m, (scenes.image_to_numpy(out) if out is not None else None), errors.messages
+
+
+@pytest.mark.parametrize("preset", ["BALANCED", "ACCURATE"])
+@pytest.mark.parametrize("dims", [(2, 2, 4000), (4000, 2, 2), (2, 4000, 2)], ids=["2x2x4000", "4000x2x2", "2x4000x2"])
+def test_extreme_aspect_volumes_render_with_the_presets(dims, preset):
+    # Rods one unit thick and 4000 long, the presets' in-place oblique path
+    # (ResliceObliqueViews off), a headlight and a positional light (which
+    # falls back to reslicing oblique views). Each image is finite and
+    # bounded, seen face-on it is the closed form, and the opacity does not
+    # depend on the light (it did: the reslice's padding, density 0, is this
+    # constant rod's material, and it filled the rotated box: alpha 1.0 for
+    # 0.28; and the sweeps followed thousands of rays outside the rod: 12 s).
+    # (Slice planes, one column per voxel, put the rod's two columns where
+    # an oblique view's chords through it are shorter than Balanced's step of
+    # a voxel, and Fast's step of 2 voxels steps over it: obliquely these may
+    # show nothing of it, as any ray caster at the data's resolution.)
+    step = {"BALANCED": 1.0, "ACCURATE": 0.5}[preset]
+    for view in ("front", "azimuth 30", "elevation 30", "perspective"):
+        alphas = {}
+        for light in ("headlight", "positional"):
+            m, img, messages = rod_render(dims, preset, view, light)
+            if img is None:
+                # an oblique rod resliced at its smallest spacing: one clear error
+                assert view == "elevation 30" and light == "positional" and dims[2] == 2, (view, light)
+                assert len(messages) == 1 and "reslices" in messages[0]
+                continue
+            assert not messages, messages
+            assert np.isfinite(img).all()
+            alpha = img[..., 3]
+            assert (alpha >= 0).all() and (alpha <= 1 + 1e-6).all()
+            assert (img[..., :3] >= 0).all() and (img[..., :3] <= 2 * alpha[..., None] + 1e-5).all()
+            if preset == "ACCURATE" or view in ("front", "perspective"):
+                assert alpha.max() > 0.19, (view, light)  # the rod shows
+            alphas[light] = alpha
+        if "positional" in alphas and alphas["headlight"].sum() > 0:
+            # the same opacity in all (measured 1.000; the padding made it 3.5)
+            ratio = alphas["positional"].sum() / alphas["headlight"].sum()
+            assert 0.98 < ratio < 1.02, (view, ratio)
+        if view == "front":
+            # across y: 4000 units deep (opaque), or 1 unit, floor(1 / step) + 1 samples
+            if dims[1] == 4000:  # the ray stops once its transmittance is below the termination
+                assert alphas["headlight"].max() >= 1 - m.GetTerminationThreshold()
+            else:
+                depth = (math.floor(1.0 / step) + 1) * step
+                assert alphas["headlight"].max() == pytest.approx(1 - 0.8 ** depth, rel=1e-5)
+
+
 # --- data ------------------------------------------------------------------------
 
 
