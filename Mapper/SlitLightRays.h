@@ -89,22 +89,29 @@ struct RayBundle
     return t0 + (t1 - t0) * f;
   }
 
+  /// Where rays `step` apart are anchored on a sweep's first line: at its
+  /// first b, bLo, so that one runs down every step-th column (a light a
+  /// hair off the columns' direction renders as one along them), when that
+  /// also places them symmetrically about the middle bMid (as with one or
+  /// 1/2^k column); else at bMid (a symmetric scene stays symmetric).
+  static double Anchor(double bLo, double bMid, double step)
+  {
+    const double halves = 2.0 * (bMid - bLo) / step;
+    return std::abs(halves - std::round(halves)) <= 1e-9 * std::max(1.0, std::abs(halves)) ? bLo : bMid;
+  }
+
   /// Parallel rays of slope db/da covering b in [bLo, bHi] on every line
-  /// a in [aLo, aHi], spacing apart.
-  /// The rays are anchored so that one passes through b = bLo + m step on
-  /// the line a = aLo for every whole m: with slope 0 they run exactly down
-  /// the grid's columns, and a light a hair off that direction renders as
-  /// one along it.
+  /// a in [aLo, aHi], spacing apart, one through Anchor on the line aLo.
   void Parallel(double s, double aLo, double aHi, double bLo, double bHi, double step)
   {
     diverging = false;
     slope = s;
     const double lo = bLo - std::max(s * aLo, s * aHi), hi = bHi - std::min(s * aLo, s * aHi);
-    this->Cover(bLo - s * aLo, lo, hi, step); // ray 0's start, before shifting by whole steps
+    // (ray 0's start, before shifting by whole steps)
+    this->Cover(Anchor(bLo, 0.5 * (bLo + bHi), step) - s * aLo, lo, hi, step);
   }
 
-  /// The lines of a sweep's grid: the first line aLo, the first and the
-  /// middle b on it (bLo, bMid).
+  /// A sweep's grid: its first line aLo, the first and the middle b (bLo, bMid).
   struct Grid
   {
     double aLo, bLo, bMid;
@@ -125,7 +132,7 @@ struct RayBundle
     bL = b0;
     const double h = step / std::max(std::abs(aFar - a0), step);
     const double toward = (g.bMid - b0) / (aFar - a0);
-    const double phase = g.bLo + (aFar - g.aLo) * toward;
+    const double phase = Anchor(g.bLo, g.bMid, step) + (aFar - g.aLo) * toward;
     const double mid = 0.5 * (sLo + sHi);
     const double anchor = (phase - b0) / (aFar - a0); // the slope of the ray through it
     // (no line beyond the slit, aFar = a0: about the middle)

@@ -286,6 +286,21 @@ def test_far_positional_light_tends_to_the_directional_image():
         np.testing.assert_allclose(far(r), ref, atol=1e-6)
 
 
+@pytest.mark.parametrize("spacing", [0.25, 1.0, 1.5, 2.0])
+def test_symmetric_light_stays_symmetric_at_any_light_ray_spacing(spacing):
+    # Rays are anchored on the grid's first column (so a light along the
+    # columns renders as one) only where that is symmetric about the middle
+    # too, else at the middle (RayBundle::Anchor): anchored on the column
+    # alone, spacing 1.5 and 2 broke the mirror symmetry by 0.13 and 0.14.
+    for y in (-20.0, 60.0):  # in front, behind
+        s = Scene(symmetric_volume(), step_property(threshold=0.3, opacity=0.3, unit=1.0, shade=True), 48, 16)
+        s.mapper.SetLightRaySpacing(spacing)
+        positional(s.ren, (s.centre[0], y, 6.0))
+        img = s.render()
+        assert img[..., 0].max() > 0.05
+        np.testing.assert_allclose(img, img[:, ::-1], atol=1e-5)
+
+
 def test_light_behind_a_slab_matches_the_closed_form():
     # Lit from behind, every sample gets the light through the samples behind
     # it, and the viewer sees it through those in front: N a (1 - a/2) (1 - a)^(N - 1).
