@@ -121,7 +121,7 @@ struct RayBundle
   /// neighbouring rays are at most `step` apart on the farthest line aFar.
   /// They are placed as Parallel places the rays of the slit's slope to the
   /// middle of aFar: one crosses aFar where such a ray anchored on the grid
-  /// would. A far slit's rays so tend to a directional light's, continuously
+  /// (Anchor) would. A far slit's rays so tend to a directional light's, continuously
   /// in its position (placed about the slit's middle slope instead, their
   /// shadow edges stayed up to 0.6 of a ray spacing off at any distance).
   void Diverging(
