@@ -338,6 +338,15 @@ SLITLIGHT_INLINE float Lerp(float a, float b, float f)
   return a + (b - a) * f;
 }
 
+/// How far beyond its samples the volume reaches along an axis of n
+/// samples: a lone sample is drawn one voxel thick (+-0.5), so that a slice
+/// or a sheet seen edge-on shows (VTK's GPU mapper gives it no thickness,
+/// the fixed-point one draws nothing); else the samples' own extent.
+inline double LoneHalf(int n)
+{
+  return n > 1 ? 0.0 : 0.5;
+}
+
 /// One slice plane, interpolated between the two nearest slices.
 struct Plane
 {
@@ -352,7 +361,8 @@ struct Plane
   {
     const int nx = vol->dims[0], ny = vol->dims[1];
     const double eps = 1e-6; // rounding at the volume's faces
-    if (!(x >= -eps && y >= -eps && x <= nx - 1 + eps && y <= ny - 1 + eps))
+    const double ex = eps + LoneHalf(nx), ey = eps + LoneHalf(ny);
+    if (!(x >= -ex && y >= -ey && x <= nx - 1 + ex && y <= ny - 1 + ey))
     {
       return -1.0f;
     }
@@ -628,18 +638,19 @@ private:
     double lo = view.tMin, hi = view.tMax;
     for (int a = 0; a < (view.tilted ? 3 : 2); ++a)
     {
-      const double maxIdx = vol->dims[a] - 1;
+      const double minIdx = -detail::LoneHalf(vol->dims[a]);
+      const double maxIdx = vol->dims[a] - 1 - minIdx;
       const double dir = view.depthStep[a];
       if (std::abs(dir) < 1e-300)
       {
-        if (p[a] < -1e-6 || p[a] > maxIdx + 1e-6)
+        if (p[a] < minIdx - 1e-6 || p[a] > maxIdx + 1e-6)
         {
           lo = 1.0;
           hi = 0.0;
         }
         continue;
       }
-      double t0 = (0.0 - p[a]) / dir, t1 = (maxIdx - p[a]) / dir;
+      double t0 = (minIdx - p[a]) / dir, t1 = (maxIdx - p[a]) / dir;
       if (t0 > t1)
       {
         std::swap(t0, t1);
@@ -756,10 +767,18 @@ private:
   /// Follows every ray of the bundle across the line a of a sweep: each ray
   /// is absorbed by the voxel it crosses there (equation 2), over its own
   /// path length to the next line. alongDepth: the lines are depth rows.
+  /// Only the rays within the plane's samples (and a column and a step
+  /// beyond, where a corner of the volume may lie between samples) can meet
+  /// a voxel: the others are left alone. (A slit inside a long, thin volume
+  /// has thousands of rays, of which a few cross its columns at each line:
+  /// 2 x 2 x 4000 voxels took 12 s a frame.)
   void Absorb(RayBundle& rays, const detail::Plane& plane, const glm::dvec3& base, double a,
     double step, bool alongDepth) const
   {
-    for (int r = 0; r < rays.count; ++r)
+    const double margin = view.du + view.dt;
+    int rLo, rHi;
+    rays.Band(a, rays.bandLo - margin, rays.bandHi + margin, rLo, rHi);
+    for (int r = rLo; r <= rHi; ++r)
     {
       if (rays.T[r] <= 0.0f)
       {
@@ -768,6 +787,21 @@ private:
       const double b = rays.Position(r, a);
       const glm::dvec3 p = alongDepth ? this->At(base, b, a) : this->At(base, a, b);
       this->AbsorbRay(rays, r, plane.free ? this->DensityAt(p) : plane.Density(p.x, p.y), step);
+    }
+  }
+
+  /// Before the first line aFirst of a sweep from the slit aL, the rays
+  /// cross the partial step from the slit, absorbed as every step is: by
+  /// the line before, at aFirst - dir step (here on the far side of the
+  /// slit, within a step of it). Without it the image jumped by a step's
+  /// absorption as the slit crossed a line of samples.
+  void AbsorbFromSlit(RayBundle& rays, const detail::Plane& plane, const glm::dvec3& base,
+    double aL, double aFirst, double step, int dir, bool alongDepth) const
+  {
+    const double partial = dir * (aFirst - aL);
+    if (partial > 0.0 && partial <= step * (1.0 + 1e-9))
+    {
+      this->Absorb(rays, plane, base, aFirst - dir * step, partial, alongDepth);
     }
   }
 
@@ -787,6 +821,8 @@ private:
   void DepthRays(RayBundle& rays, int dir, int iLo, int iHi, double maxSlope) const
   {
     const double uLo = iLo * view.du, uHi = iHi * view.du;
+    rays.bandLo = uLo;
+    rays.bandHi = uHi;
     if (!light.positional)
     {
       const double s = light.direction.x / light.direction.y;
@@ -814,7 +850,8 @@ private:
     }
     sLo = std::max(sLo, -maxSlope);
     sHi = std::min(sHi, maxSlope);
-    rays.Diverging(tL, uL, sLo, std::max(sHi, sLo), aFar, view.du * opt.lightRaySpacing);
+    rays.Diverging(tL, uL, sLo, std::max(sHi, sLo), aFar, view.du * opt.lightRaySpacing,
+      { view.tMin, uLo, 0.5 * (uLo + uHi) });
   }
 
   /// Maximum, minimum or average density along each view ray, mapped
@@ -924,6 +961,7 @@ private:
           // The first depth row beyond the slit, in the sweep's direction.
           kFirst = dir > 0 ? std::max(0, static_cast<int>(std::floor((tL - view.tMin) / dt)) + 1)
                            : std::min(nT - 1, static_cast<int>(std::ceil((tL - view.tMin) / dt)) - 1);
+          this->AbsorbFromSlit(rays, plane, base, tL, view.tMin + kFirst * dt, dt, dir, true);
         }
         for (int k = kFirst; k >= 0 && k < nT; k += dir)
         {
@@ -942,6 +980,8 @@ private:
       if (pos || dir * light.direction.x > std::abs(light.direction.y))
       {
         const double tLo = view.tMin, tHi = view.tMin + (nT - 1) * dt;
+        rays.bandLo = tLo;
+        rays.bandHi = tHi;
         if (!pos)
         {
           rays.Parallel(light.direction.y / light.direction.x, iLo * du, iHi * du, tLo, tHi,
@@ -973,11 +1013,16 @@ private:
           }
           sLo = std::max(sLo, -1.0);
           sHi = std::min(sHi, 1.0);
-          rays.Diverging(uL, tL, sLo, std::max(sLo, sHi), aFar, dt * opt.lightRaySpacing);
+          rays.Diverging(uL, tL, sLo, std::max(sLo, sHi), aFar, dt * opt.lightRaySpacing,
+            { iLo * du, tLo, 0.5 * (tLo + tHi) });
         }
         const int iFirst = pos ? (dir > 0 ? std::max(iLo, static_cast<int>(std::floor(uL / du)) + 1)
                                           : std::min(iHi, static_cast<int>(std::ceil(uL / du)) - 1))
                                : (dir > 0 ? iLo : iHi);
+        if (pos)
+        {
+          this->AbsorbFromSlit(rays, plane, base, uL, iFirst * du, du, dir, false);
+        }
         for (int i = iFirst; i >= iLo && i <= iHi; i += dir)
         {
           const double u = i * du;
@@ -1055,8 +1100,8 @@ private:
   {
     const int nz = vol->dims[2];
     // Rounding at the end slices (1e-6, as Density's faces: an origin of 1e7
-    // puts the top row 2e-9 outside); a lone slice is seen half a voxel deep.
-    const double tol = nz > 1 ? 1e-6 : 0.5;
+    // puts the top row 2e-9 outside); a lone slice is one voxel thick.
+    const double tol = 1e-6 + detail::LoneHalf(nz);
     if (!(z >= -tol && z <= nz - 1 + tol))
     {
       return false;

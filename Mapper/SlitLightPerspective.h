@@ -126,8 +126,8 @@ inline bool Renderer::FanSetUp(int j, Fan& fan, Scratch& s) const
     double lo = f.tMin, hi = f.tMax;
     for (int a = 0; a < 3; ++a)
     {
-      const double maxIdx = vol->dims[a] - 1 + (vol->dims[a] == 1 ? 0.5 : 0.0);
-      const double minIdx = vol->dims[a] == 1 ? -0.5 : 0.0;
+      const double minIdx = -detail::LoneHalf(vol->dims[a]);
+      const double maxIdx = vol->dims[a] - 1 - minIdx;
       if (std::abs(dir[a]) < 1e-300)
       {
         if (eye[a] < minIdx || eye[a] > maxIdx)
@@ -253,7 +253,7 @@ void Renderer::FanRow(const Fan& fan, float* out, Scratch& s) const
           hi = std::max(hi, (u - uL) / (t - tL));
         }
       }
-      rays.Diverging(tL, uL, lo, hi, f.tMax, spacing);
+      rays.Diverging(tL, uL, lo, hi, f.tMax, spacing, { f.tMin, uLo, 0.5 * (uLo + uHi) });
     }
     else
     {

@@ -26,6 +26,7 @@ struct RayBundle
   double slope = 0.0;
   double first = 0.0, spacing = 1.0;
   int count = 0;
+  double bandLo = 0.0, bandHi = 0.0; // the b the plane's samples span (set by the sweep)
   std::vector<float> T;           // ABSORP_PATH1[r]
   std::vector<float> pathPerStep; // sqrt(1 + slope^2): ray r's path per unit step along a
 
@@ -38,23 +39,49 @@ struct RayBundle
     return diverging ? bL + (a - aL) * (first + r * spacing) : first + r * spacing + a * slope;
   }
 
+  /// True on the slit's own line, where every diverging ray is at bL.
+  bool AtSlit(double a) const { return diverging && std::abs(a - aL) < 1e-12; }
+
+  /// The (fractional) index of the ray through (a, b), off the slit's line.
+  double Index(double a, double b) const
+  {
+    return ((diverging ? (b - bL) / (a - aL) : b - a * slope) - first) / spacing;
+  }
+
+  /// The rays [rLo, rHi] that cross the line a within [bLo, bHi], and one
+  /// beyond each end (all of them on the slit's line when bL is within).
+  void Band(double a, double bLo, double bHi, int& rLo, int& rHi) const
+  {
+    rLo = 0;
+    rHi = count - 1;
+    if (this->AtSlit(a))
+    {
+      if (!(bL >= bLo && bL <= bHi))
+      {
+        rHi = -1;
+      }
+      return;
+    }
+    double c0 = this->Index(a, bLo), c1 = this->Index(a, bHi);
+    if (c0 > c1)
+    {
+      std::swap(c0, c1);
+    }
+    // (clamped in double first: a ray index far outside [0, count) does not fit an int)
+    rLo = static_cast<int>(std::floor(std::max(c0, -1.0))) - 1;
+    rHi = static_cast<int>(std::ceil(std::min(c1, static_cast<double>(count)))) + 1;
+    rLo = std::max(rLo, 0);
+    rHi = std::min(rHi, count - 1);
+  }
+
   /// The light reaching (a, b): interpolated between the two nearest rays.
   float Light(double a, double b) const
   {
-    double c;
-    if (diverging)
+    if (this->AtSlit(a))
     {
-      const double da = a - aL;
-      if (std::abs(da) < 1e-12)
-      {
-        return 1.0f; // at the slit itself
-      }
-      c = ((b - bL) / da - first) / spacing;
+      return 1.0f; // at the slit itself
     }
-    else
-    {
-      c = (b - a * slope - first) / spacing;
-    }
+    double c = this->Index(a, b);
     c = std::min(std::max(c, 0.0), static_cast<double>(count - 1));
     const int r = std::min(static_cast<int>(c), std::max(count - 2, 0));
     const float f = static_cast<float>(c - r);
@@ -62,34 +89,54 @@ struct RayBundle
     return t0 + (t1 - t0) * f;
   }
 
+  /// Where rays `step` apart are anchored on a sweep's first line: at its
+  /// first b, bLo, so that one runs down every step-th column (a light a
+  /// hair off the columns' direction renders as one along them), when that
+  /// also places them symmetrically about the middle bMid (as with one or
+  /// 1/2^k column); else at bMid (a symmetric scene stays symmetric).
+  static double Anchor(double bLo, double bMid, double step)
+  {
+    const double halves = 2.0 * (bMid - bLo) / step;
+    return std::abs(halves - std::round(halves)) <= 1e-9 * std::max(1.0, std::abs(halves)) ? bLo : bMid;
+  }
+
   /// Parallel rays of slope db/da covering b in [bLo, bHi] on every line
-  /// a in [aLo, aHi], spacing apart.
-  /// The rays are anchored so that one passes through b = bLo + m step on
-  /// the line a = aLo for every whole m: with slope 0 they run exactly down
-  /// the grid's columns, and a light a hair off that direction renders as
-  /// one along it.
+  /// a in [aLo, aHi], spacing apart, one through Anchor on the line aLo.
   void Parallel(double s, double aLo, double aHi, double bLo, double bHi, double step)
   {
     diverging = false;
     slope = s;
-    const double anchor = bLo - s * aLo; // ray 0's start, before shifting by whole steps
     const double lo = bLo - std::max(s * aLo, s * aHi), hi = bHi - std::min(s * aLo, s * aHi);
-    const int mLo = static_cast<int>(std::floor((lo - anchor) / step + 1e-9)) - 1;
-    const int mHi = static_cast<int>(std::ceil((hi - anchor) / step - 1e-9)) + 1;
-    spacing = step;
-    first = anchor + mLo * step;
-    count = std::max(2, mHi - mLo + 1);
-    this->Reset();
+    // (ray 0's start, before shifting by whole steps)
+    this->Cover(Anchor(bLo, 0.5 * (bLo + bHi), step) - s * aLo, lo, hi, step);
   }
+
+  /// A sweep's grid: its first line aLo, the first and the middle b (bLo, bMid).
+  struct Grid
+  {
+    double aLo, bLo, bMid;
+  };
 
   /// Rays from the slit (a0, b0) with slopes in [sLo, sHi], spaced so that
   /// neighbouring rays are at most `step` apart on the farthest line aFar.
-  void Diverging(double a0, double b0, double sLo, double sHi, double aFar, double step)
+  /// They are placed as Parallel places the rays of the slit's slope to the
+  /// middle of aFar: one crosses aFar where such a ray anchored on the grid
+  /// (Anchor) would. A far slit's rays so tend to a directional light's, continuously
+  /// in its position (placed about the slit's middle slope instead, their
+  /// shadow edges stayed up to 0.6 of a ray spacing off at any distance).
+  void Diverging(
+    double a0, double b0, double sLo, double sHi, double aFar, double step, const Grid& g)
   {
     diverging = true;
     aL = a0;
     bL = b0;
-    this->Spread(sLo, sHi, step / std::max(std::abs(aFar - a0), step));
+    const double h = step / std::max(std::abs(aFar - a0), step);
+    const double toward = (g.bMid - b0) / (aFar - a0);
+    const double phase = Anchor(g.bLo, g.bMid, step) + (aFar - g.aLo) * toward;
+    const double mid = 0.5 * (sLo + sHi);
+    const double anchor = (phase - b0) / (aFar - a0); // the slope of the ray through it
+    // (no line beyond the slit, aFar = a0: about the middle)
+    this->Cover(std::isfinite(anchor) ? mid + std::remainder(anchor - mid, h) : mid, sLo, sHi, h);
   }
 
   /// Parallel rays along the a axis, one per column from b0, step apart.
@@ -105,14 +152,15 @@ struct RayBundle
   }
 
 private:
-  /// Rays spaced `step` apart over [lo, hi] and one beyond each end, placed
-  /// symmetrically about the middle (a symmetric scene stays symmetric).
-  void Spread(double lo, double hi, double step)
+  /// Rays at anchor + m step for every whole m covering [lo, hi], and one
+  /// beyond each end.
+  void Cover(double anchor, double lo, double hi, double step)
   {
-    const int half = static_cast<int>(std::ceil(0.5 * (hi - lo) / step - 1e-9)) + 1;
+    const int mLo = static_cast<int>(std::floor((lo - anchor) / step + 1e-9)) - 1;
+    const int mHi = static_cast<int>(std::ceil((hi - anchor) / step - 1e-9)) + 1;
     spacing = step;
-    first = 0.5 * (lo + hi) - half * step;
-    count = 2 * half + 1;
+    first = anchor + mLo * step;
+    count = std::max(2, mHi - mLo + 1);
     this->Reset();
   }
 

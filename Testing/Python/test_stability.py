@@ -207,23 +207,26 @@ def test_one_voxel_spike_is_symmetric_and_finite():
     ("in front", (20.0, -10.0, 6.0)),
     ("on the front face", (20.0, 0.0, 6.0)),
     ("on the side face", (0.0, 12.0, 6.0)),
-    # Known, and bounded by one step's absorption (docs/stability.md): a slit
-    # inside the volume starts its sweeps at the first line beyond it, so
-    # the partial step between the slit and that line is not absorbed, and
-    # that step jumps from 0 to 1 as the slit crosses a line of samples (or,
-    # for the sweeps along the columns, a column).
-    pytest.param("inside", (16.0, 16.0, 6.0), marks=pytest.mark.xfail(
-        strict=True, reason="the slit's first partial step jumps at a line of samples")),
+    # The sweeps start at the first line beyond the slit and absorb the
+    # partial step to it first (it jumped by a step's absorption, 0.019,
+    # as the slit crossed a line of samples or a column).
+    ("inside", (16.0, 16.0, 6.0)),
+    ("inside, on a column", (16.0, 16.3, 6.0)),
+    ("inside, on a line", (16.3, 16.0, 6.0)),
     ("on the back face", (10.0, 31.0, 6.0)),
-    pytest.param("behind, on a column", (10.0, 40.0, 6.0), marks=pytest.mark.xfail(
-        strict=True, reason="the slit's first partial step jumps at a column")),
+    ("behind, on a column", (10.0, 40.0, 6.0)),
 ])
 def test_light_exactly_on_voxel_centres_is_continuous(where, position):
     # Integer x and y put the slit exactly on a column and a line of samples
     # (and on the volume's faces): it renders as a light a hair away does,
-    # no decision flips at the exact position.
+    # no decision flips at the exact position. (Measured at most 8.5e-4,
+    # inside: a sample on a wedge's diagonal through the slit changes sweep;
+    # else 2e-7.) The threshold is 0.29, not 0.3: from a slit on a column,
+    # light rays cross the lines exactly half-way between voxels, where the
+    # circle's edge interpolates to 0.3 = 0.6 / 2, and a step function's
+    # edge flips with rounding (0.0087, nothing to do with the slit).
     def render(offset):
-        prop = step_property(threshold=0.3, opacity=0.3, unit=1.0, shade=True)
+        prop = step_property(threshold=0.29, opacity=0.3, unit=1.0, shade=True)
         s = Scene(symmetric_volume(), prop, 48, 16)
         positional(s.ren, (position[0] + offset, position[1] + offset, position[2]))
         return s.render()
@@ -262,18 +265,40 @@ def test_far_positional_light_tends_to_the_directional_image():
         row = img[3, :, 0]
         return np.array(edges(row[28:50], row[50], 0.0))
 
-    ref_edges = shadow_edges
-
-    assert len(shadow_edges(ref)) == 2
-    # Near, the shadow is magnified; far, its edges come within the ray
-    # spacing (the positional rays are one column apart, interpolated) of
-    # the directional ones.
+    ref_edges = shadow_edges(ref)
+    assert len(ref_edges) == 2
+    # Near, the shadow is magnified; far, the slit's rays tend to the
+    # directional light's (placed alike on the grid, RayBundle::Diverging):
+    # the edges differ by the rays' divergence across the volume, about
+    # width x depth / distance. Measured 0.079, 7.4e-3 and 7.3e-4 px at 1e4,
+    # 1e5 and 1e6 (the rays used to be placed about the slit's middle
+    # slope: up to 0.6 px off at any distance).
     near = shadow_edges(far(30.0))
-    assert len(near) == 2 and near[1] - ref_edges(ref)[1] > 2.0
+    assert len(near) == 2 and near[1] - ref_edges[1] > 2.0
     for r in (1e4, 1e5, 1e6):
-        assert np.abs(shadow_edges(far(r)) - ref_edges(ref)).max() < 0.65
-    for r in (1e9, 1e20, 1e100):  # beyond 1e6 volume sizes: exactly the directional light
+        assert np.abs(shadow_edges(far(r)) - ref_edges).max() < 1e3 / r
+    # Beyond 1e6 volume diagonals the light is the directional one: just
+    # before, the image is already that to 1e-5 (measured 3.3e-6).
+    b = d.vol.GetMapper().GetInput().GetBounds()
+    switch = 1e6 * math.sqrt(sum((b[2 * i + 1] - b[2 * i]) ** 2 for i in range(3)))
+    np.testing.assert_allclose(far(0.99 * switch), ref, atol=1e-5)
+    for r in (1.01 * switch, 1e9, 1e20, 1e100):  # exactly the directional light
         np.testing.assert_allclose(far(r), ref, atol=1e-6)
+
+
+@pytest.mark.parametrize("spacing", [0.25, 1.0, 1.5, 2.0])
+def test_symmetric_light_stays_symmetric_at_any_light_ray_spacing(spacing):
+    # Rays are anchored on the grid's first column (so a light along the
+    # columns renders as one) only where that is symmetric about the middle
+    # too, else at the middle (RayBundle::Anchor): anchored on the column
+    # alone, spacing 1.5 and 2 broke the mirror symmetry by 0.13 and 0.14.
+    for y in (-20.0, 60.0):  # in front, behind
+        s = Scene(symmetric_volume(), step_property(threshold=0.3, opacity=0.3, unit=1.0, shade=True), 48, 16)
+        s.mapper.SetLightRaySpacing(spacing)
+        positional(s.ren, (s.centre[0], y, 6.0))
+        img = s.render()
+        assert img[..., 0].max() > 0.05
+        np.testing.assert_allclose(img, img[:, ::-1], atol=1e-5)
 
 
 def test_light_behind_a_slab_matches_the_closed_form():
@@ -391,6 +416,44 @@ def test_sheet_one_voxel_thick_renders_from_the_side_and_obliquely():
     assert np.isfinite(s.render()).all()
 
 
+@pytest.mark.parametrize("view", ["direct", "perspective", "tilted in place"])
+@pytest.mark.parametrize("lone", ["x", "z"])
+def test_lone_sample_is_one_voxel_thick_edge_on(lone, view):
+    # One sample across x (a 1 x N x M sheet) or z (one slice), seen edge-on
+    # along y: drawn one voxel thick (+-0.5), as the perspective path always
+    # drew it, so the pixel line at a quarter voxel off the samples shows
+    # with the 8 samples along y (it used to be zero thick across x, shown
+    # only where a pixel column passed within 1e-6 of it). VTK's GPU mapper
+    # gives it no thickness (invisible edge-on), the fixed-point mapper draws
+    # no 1-thick volume at all (docs/stability.md).
+    shape = (8, 8, 1) if lone == "x" else (1, 8, 8)
+    a = volume_from_array(np.ones(shape, np.float32))
+    b = a.GetBounds()
+    centre = [(b[0] + b[1]) / 2, (b[2] + b[3]) / 2, (b[4] + b[5]) / 2]
+    centre[0 if lone == "x" else 2] += 0.25  # pixel centres at -0.25 and 0.75 across the sheet
+    s = Scene(a, step_property(threshold=0.5, opacity=0.5, unit=1.0), 16, 16, centre=centre)
+    if view == "perspective":
+        s.cam.ParallelProjectionOff()
+        s.cam.SetViewAngle(math.degrees(2 * math.atan(8.0 / 1000.0)))
+    elif view == "tilted in place":
+        s.mapper.SetResliceObliqueViews(0)
+        s.cam.Elevation(20.0 if lone == "x" else 0.0)  # the x sheet stays edge-on
+        s.cam.Azimuth(0.0 if lone == "x" else 20.0)    # so does the lone slice
+        s.cam.OrthogonalizeViewUp()
+    img = s.render()
+    covered = img[..., 3] > 0
+    line = covered.any(axis=0) if lone == "x" else covered.any(axis=1)
+    assert line.sum() == 1 and line[7]  # the pixel line at -0.25, not the one at 0.75
+    alpha = img[..., 3][covered]
+    if view == "direct":
+        np.testing.assert_allclose(alpha, 1 - 0.5 ** 8, rtol=1e-6)
+    else:
+        # 6 to 8 samples per ray (measured: the perspective rows' fans, or
+        # tilted planes, place the samples otherwise), fewer where a ray
+        # leaves through the sheet's top or bottom edge
+        assert 1 - 0.5 ** 6 - 1e-6 <= np.median(alpha) <= 1 - 0.5 ** 8 + 1e-6
+
+
 @pytest.mark.parametrize("size", [(1, 64), (64, 1), (256, 2)])
 def test_extreme_image_aspect_ratios_render(size):
     s = Scene(symmetric_volume(), step_property(threshold=0.3, opacity=0.3, unit=1.0, shade=True), *size)
@@ -412,6 +475,75 @@ def test_extreme_volume_aspect_ratio_renders_along_the_slice_axis():
     s.cam.SetClippingRange(1.0, 1e7)
     assert s.mapper.RenderToImage(s.ren, s.vol) is None
     assert len(errors.messages) == 1 and "reslices" in errors.messages[0]
+
+
+def rod_render(dims, preset, view, light):
+    """A constant rod of dims (x, y, z) with a preset (tilted planes in
+    place), 4 pixels per unit: its mapper, image (or None) and errors."""
+    a = volume_from_array(np.ones(dims[::-1], np.float32))
+    s = Scene(a, step_property(threshold=0.5, opacity=0.2, unit=1.0, shade=True), 32, 32)
+    m = s.mapper
+    m.SetPreset(getattr(m, "PRESET_" + preset))
+    s.cam.SetParallelScale(4.0)
+    if view == "azimuth 30":
+        s.cam.Azimuth(30.0)
+    elif view == "elevation 30":
+        s.cam.Elevation(30.0)
+        s.cam.OrthogonalizeViewUp()
+    elif view == "perspective":
+        s.cam.ParallelProjectionOff()
+        s.cam.SetViewAngle(math.degrees(2 * math.atan(4.0 / 1000.0)))
+    s.cam.SetClippingRange(1.0, 1e4)
+    if light == "positional":
+        positional(s.ren, (s.centre[0] + 3.0, s.centre[1] - 20.0, s.centre[2] + 2.0))
+    errors = Errors(m)
+    out = m.RenderToImage(s.ren, s.vol)
+    return m, (scenes.image_to_numpy(out) if out is not None else None), errors.messages
+
+
+@pytest.mark.parametrize("preset", ["BALANCED", "ACCURATE"])
+@pytest.mark.parametrize("dims", [(2, 2, 4000), (4000, 2, 2), (2, 4000, 2)], ids=["2x2x4000", "4000x2x2", "2x4000x2"])
+def test_extreme_aspect_volumes_render_with_the_presets(dims, preset):
+    # Rods one unit thick and 4000 long, the presets' in-place oblique path
+    # (ResliceObliqueViews off), a headlight and a positional light (which
+    # falls back to reslicing oblique views). Each image is finite and
+    # bounded, seen face-on it is the closed form, and the opacity does not
+    # depend on the light (it did: the reslice's padding, density 0, is this
+    # constant rod's material, and it filled the rotated box: alpha 1.0 for
+    # 0.28; and the sweeps followed thousands of rays outside the rod: 12 s).
+    # (Slice planes, one column per voxel, put the rod's two columns where
+    # an oblique view's chords through it are shorter than Balanced's step of
+    # a voxel, and Fast's step of 2 voxels steps over it: obliquely these may
+    # show nothing of it, as any ray caster at the data's resolution.)
+    step = {"BALANCED": 1.0, "ACCURATE": 0.5}[preset]
+    for view in ("front", "azimuth 30", "elevation 30", "perspective"):
+        alphas = {}
+        for light in ("headlight", "positional"):
+            m, img, messages = rod_render(dims, preset, view, light)
+            if img is None:
+                # an oblique rod resliced at its smallest spacing: one clear error
+                assert view == "elevation 30" and light == "positional" and dims[2] == 2, (view, light)
+                assert len(messages) == 1 and "reslices" in messages[0]
+                continue
+            assert not messages, messages
+            assert np.isfinite(img).all()
+            alpha = img[..., 3]
+            assert (alpha >= 0).all() and (alpha <= 1 + 1e-6).all()
+            assert (img[..., :3] >= 0).all() and (img[..., :3] <= 2 * alpha[..., None] + 1e-5).all()
+            if preset == "ACCURATE" or view in ("front", "perspective"):
+                assert alpha.max() > 0.19, (view, light)  # the rod shows
+            alphas[light] = alpha
+        if "positional" in alphas and alphas["headlight"].sum() > 0:
+            # the same opacity in all (measured 1.000; the padding made it 3.5)
+            ratio = alphas["positional"].sum() / alphas["headlight"].sum()
+            assert 0.98 < ratio < 1.02, (view, ratio)
+        if view == "front":
+            # across y: 4000 units deep (opaque), or 1 unit, floor(1 / step) + 1 samples
+            if dims[1] == 4000:  # the ray stops once its transmittance is below the termination
+                assert alphas["headlight"].max() >= 1 - m.GetTerminationThreshold()
+            else:
+                depth = (math.floor(1.0 / step) + 1) * step
+                assert alphas["headlight"].max() == pytest.approx(1 - 0.8 ** depth, rel=1e-5)
 
 
 # --- data ------------------------------------------------------------------------
