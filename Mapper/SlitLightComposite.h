@@ -61,8 +61,6 @@ struct SliceLookup
   float xMax = 0.0f, yMax = 0.0f;
   const unsigned char *occ0 = nullptr, *occ1 = nullptr; // the slices' EmptyRadius (null: no skipping)
   int bx = 0;
-  // The blocks occ0 and occ1 hold: tilted planes use the coarse ones.
-  static constexpr int shift = S == Sampling::Free ? BlockShift : FineShift;
 
   void SetUp(const Plane& plane)
   {
@@ -73,16 +71,13 @@ struct SliceLookup
     nz = v.dims[2];
     zMax = static_cast<float>(nz - 1);
     kCur = -1;
-    if (S == Sampling::Free ? v.emptyRadius != nullptr : v.fineRadius != nullptr)
+    if (v.emptyRadius)
     {
-      const unsigned char* radius = S == Sampling::Free ? v.emptyRadius : v.fineRadius;
-      const int* count = S == Sampling::Free ? v.blocks : v.fineBlocks;
-      const size_t perSlice = static_cast<size_t>(count[0]) * count[1];
-      bx = count[0];
+      bx = v.blocks[0];
       const int n0 = S == Sampling::Nearest ? (plane.f < 0.5f ? plane.k0 : plane.k1) : plane.k0;
       const int n1 = S == Sampling::Between ? plane.k1 : n0; // the slices read
-      occ0 = radius + n0 * perSlice;
-      occ1 = radius + n1 * perSlice;
+      occ0 = v.emptyRadius + n0 * blocks;
+      occ1 = v.emptyRadius + n1 * blocks;
     }
     const size_t slice = static_cast<size_t>(v.dims[0]) * v.dims[1];
     nx = v.dims[0];
@@ -149,7 +144,7 @@ struct SliceLookup
   /// The empty-space distance of the block a cell lies in (0: occupied).
   SLITLIGHT_INLINE int Radius(const Cell& c) const
   {
-    const size_t at = static_cast<size_t>(c.j >> shift) * bx + (c.i >> shift);
+    const size_t at = static_cast<size_t>(c.j >> BlockShift) * bx + (c.i >> BlockShift);
     return (S == Sampling::Between || S == Sampling::Free) ? std::min(occ0[at], occ1[at]) : occ0[at];
   }
 
@@ -158,8 +153,8 @@ struct SliceLookup
   /// exit from it (by the clamped position, which moves no faster).
   SLITLIGHT_INLINE int Skip(int k, int r, const Cell& c) const
   {
-    const float size = static_cast<float>(1 << shift);
-    const int a = c.i >> shift, b = c.j >> shift;
+    const float size = static_cast<float>(1 << BlockShift);
+    const int a = c.i >> BlockShift, b = c.j >> BlockShift;
     auto exit = [&](float q, float per, int block) {
       if (per > 0.0f)
       {
@@ -184,8 +179,8 @@ struct SliceLookup
   SLITLIGHT_INLINE void Block(float x, float y, int& a, int& b) const
   {
     const Cell c = this->Locate(x, y);
-    a = c.i >> shift;
-    b = c.j >> shift;
+    a = c.i >> BlockShift;
+    b = c.j >> BlockShift;
   }
 
   /// The first sample after k (at p, moving d per sample, in an empty
@@ -203,13 +198,8 @@ struct SliceLookup
     {
       // The same square in the slices a block's height above and below is
       // empty too where every one of them says so: the ray may cross them.
-      const int lo = std::max(0, kCur - (1 << BlockShift));
-      const int hi = std::min(nz - 1, kCur + 1 + (1 << BlockShift));
-      int r = 255;
-      for (int kk = lo; kk <= hi && r > 0; ++kk)
-      {
-        r = std::min<int>(r, vol->emptyRadius[kk * blocks + at]);
-      }
+      const int lo = std::max(0, kCur - SlabHalf), hi = std::min(nz - 1, kCur + 1 + SlabHalf);
+      const int r = vol->slabRadius[kCur * blocks + at];
       if (r > 0)
       {
         reach = r - 1;
@@ -225,7 +215,7 @@ struct SliceLookup
       }
       return dq < 0.0f ? (q - lo) / -dq : std::numeric_limits<float>::infinity();
     };
-    const float size = static_cast<float>(1 << shift);
+    const float size = static_cast<float>(1 << BlockShift);
     float steps = std::min(exit(p.x, d.x, (a - reach) * size, (a + reach + 1) * size),
       exit(p.y, d.y, (b - reach) * size, (b + reach + 1) * size));
     if (S == Sampling::Free && nz > 1)

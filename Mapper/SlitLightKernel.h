@@ -48,12 +48,11 @@ struct Volume
   bool nearest = false;            // nearest-neighbour instead of (tri)linear interpolation
   // Empty-space skipping: per slice and block of cells (SlitLightVolumePrep.h),
   // EmptyRadius's distances (0: something to sample); null: no skipping.
-  // Tilted planes use the blocks of 2^BlockShift cells (their distances hold
-  // across slices), planes in or between the slices the fine ones.
   const unsigned char* emptyRadius = nullptr;
   int blocks[2] = { 0, 0 };
-  const unsigned char* fineRadius = nullptr;
-  int fineBlocks[2] = { 0, 0 };
+  // Per block: the least emptyRadius over the slices SlabHalf below to
+  // SlabHalf + 1 above (a tilted plane's ray may cross them all).
+  const unsigned char* slabRadius = nullptr;
 };
 
 /// Turns a slice's bx x by blocks, 0 where occupied and 255 where empty,
@@ -105,43 +104,48 @@ std::vector<int> OccupiedUpTo(const TablesT& tab)
   return upTo;
 }
 
-/// For each block of each slice (bx x by blocks per slice, from the blocks'
-/// density ranges, min and max interleaved): 0 if some density it
-/// interpolates is not empty under the tables (Tables::empty), else the
-/// Chebyshev distance in blocks to the nearest such block of its slice (at
-/// most 255): a view ray may cross the whole square of empty blocks around.
-/// (Slices [kBegin, kEnd) of them.)
-template <typename TablesT>
-void EmptyRadius(const TablesT& tab, const float* range, int bx, int by, int kBegin, int kEnd,
-  unsigned char* radius)
+/// A block's height in slices on either side of a tilted plane's cell that
+/// a skip may cross.
+constexpr int SlabHalf = 8; // (measured on the phantom at elevation 30: 4 and 16 skip less)
+
+/// SlabRadius of slices [kBegin, kEnd) from EmptyRadius's radius of all nz
+/// slices (perSlice blocks each): the least over slices k - SlabHalf to
+/// k + 1 + SlabHalf.
+inline void SlabRadius(const unsigned char* radius, size_t perSlice, int nz, int kBegin, int kEnd,
+  unsigned char* slab)
 {
-  const std::vector<int> upTo = OccupiedUpTo(tab);
-  const size_t perSlice = static_cast<size_t>(bx) * by;
-  for (size_t b = kBegin * perSlice; b < kEnd * perSlice; ++b)
-  {
-    const int lo = tab.Index(range[2 * b]), hi = tab.Index(range[2 * b + 1]);
-    radius[b] = upTo[hi + 1] - upTo[lo] > 0 ? 0 : 255;
-  }
   for (int k = kBegin; k < kEnd; ++k)
   {
-    ChebyshevRadius(radius + k * perSlice, bx, by);
+    const int lo = std::max(0, k - SlabHalf), hi = std::min(nz - 1, k + 1 + SlabHalf);
+    unsigned char* out = slab + k * perSlice;
+    std::copy(radius + lo * perSlice, radius + (lo + 1) * perSlice, out);
+    for (int kk = lo + 1; kk <= hi; ++kk)
+    {
+      const unsigned char* r = radius + kk * perSlice;
+      for (size_t b = 0; b < perSlice; ++b)
+      {
+        out[b] = std::min(out[b], r[b]);
+      }
+    }
   }
 }
 
-/// EmptyRadius on the fine blocks (FineShift) of slices [kBegin, kEnd),
-/// their ranges taken straight from the densities: the planes that lie in
-/// the slices skip empty space at this finer grain.
+/// For each block of slices [kBegin, kEnd) (BlockCount along x and y): 0 if
+/// some density its cells interpolate is not empty under the tables
+/// (Tables::empty), else the Chebyshev distance in blocks to the nearest
+/// such block of its slice (at most 255): a view ray in the slice may cross
+/// the whole square of empty blocks around. Built per volume and tables.
 template <typename TablesT>
-void FineEmptyRadius(const TablesT& tab, const float* density, const int dims[3], int kBegin,
+void EmptyRadius(const TablesT& tab, const float* density, const int dims[3], int kBegin,
   int kEnd, unsigned char* radius)
 {
   const std::vector<int> upTo = OccupiedUpTo(tab);
-  const int bx = BlockCount(dims[0], FineShift), by = BlockCount(dims[1], FineShift);
+  const int bx = BlockCount(dims[0]), by = BlockCount(dims[1]);
   const size_t perSlice = static_cast<size_t>(bx) * by;
   std::vector<float> range(2 * perSlice);
   for (int k = kBegin; k < kEnd; ++k)
   {
-    BlockRanges(density, dims, range.data(), k, k + 1, FineShift, k);
+    BlockRanges(density, dims, k, range.data());
     unsigned char* r = radius + k * perSlice;
     for (size_t b = 0; b < perSlice; ++b)
     {

@@ -22,7 +22,6 @@ struct Prepared
   double toSource[16] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1 }; // index -> input index
   vtkMTimeType builtFrom = 0; // the modification time of what it was built from
   bool sobel = false;         // the gradient estimator used
-  std::vector<float> blockRange; // per slice and block: min and max density (empty: not built)
   unsigned long generation = 0;  // counts the rewrites of density (caches built on it compare)
 };
 
@@ -60,17 +59,6 @@ inline void ComputeGradients(Prepared& v, bool sobel, int threads)
   ParallelFor(threads, 0, v.dims[2], 1, [&](vtkIdType b, vtkIdType e) {
     (sobel ? slitlight::SobelGradient : slitlight::CentralDifferences)(
       v.density.data(), v.dims, v.gradient.data(), static_cast<int>(b), static_cast<int>(e));
-  });
-}
-
-/// The block ranges for empty-space skipping (built once per volume).
-inline void ComputeBlockRanges(Prepared& v, int threads)
-{
-  v.blockRange.resize(
-    2 * static_cast<size_t>(BlockCount(v.dims[0])) * BlockCount(v.dims[1]) * v.dims[2]);
-  ParallelFor(threads, 0, v.dims[2], 1, [&](vtkIdType b, vtkIdType e) {
-    slitlight::BlockRanges(
-      v.density.data(), v.dims, v.blockRange.data(), static_cast<int>(b), static_cast<int>(e));
   });
 }
 

@@ -94,7 +94,6 @@ bool Reslice(const ImageFrame& frame, double spacing, int threads, double maxVox
   const float* op = static_cast<const float*>(out->GetVoidPointer(0));
   dst.density.assign(op, op + out->GetNumberOfTuples());
   dst.gradient.clear();
-  dst.blockRange.clear();
   ++dst.generation;
   return true;
 }

@@ -116,7 +116,7 @@ struct vtkSlitLightVolumeMapper::Internals
   unsigned long tablesGeneration = 0;  // counts the rebuilds of tables
   // Empty-space skipping, per block and per fine block: the distance to a
   // non-empty one under the tables; kept while the volume and tables stand.
-  std::vector<unsigned char> emptyRadius, fineRadius;
+  std::vector<unsigned char> emptyRadius, slabRadius;
   std::array<unsigned long, 3> skipKey{}; // the volume, its generation, the tables' generation
   vtkNew<vtkFloatArray> rgba;          // the output image's pixels
   std::vector<unsigned char> texture; // what Render() draws
@@ -316,7 +316,6 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
         return nullptr;
     }
     impl.source.gradient.clear();
-    impl.source.blockRange.clear();
     ++impl.source.generation;
     std::copy(sampleDims, sampleDims + 3, impl.source.dims);
     impl.source.builtFrom = std::max(scalars->GetMTime(), input->GetMTime());
@@ -657,9 +656,7 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
     kv.blocks[0] = slitlight::BlockCount(volume->dims[0]);
     kv.blocks[1] = slitlight::BlockCount(volume->dims[1]);
     kv.emptyRadius = impl.emptyRadius.data();
-    kv.fineBlocks[0] = slitlight::BlockCount(volume->dims[0], slitlight::FineShift);
-    kv.fineBlocks[1] = slitlight::BlockCount(volume->dims[1], slitlight::FineShift);
-    kv.fineRadius = impl.fineRadius.data();
+    kv.slabRadius = impl.slabRadius.data();
   }
   std::copy(volume->dims, volume->dims + 3, kv.dims);
   kernel.vol = &kv;
@@ -806,23 +803,22 @@ void vtkSlitLightVolumeMapper::UpdateEmptySpace(slitlight::Prepared& volume)
   Internals& impl = *this->Impl;
   const std::array<unsigned long, 3> key = { static_cast<unsigned long>(reinterpret_cast<uintptr_t>(&volume)),
     volume.generation, impl.tablesGeneration };
-  if (key == impl.skipKey && !volume.blockRange.empty())
+  if (key == impl.skipKey)
   {
     return;
   }
-  if (volume.blockRange.empty())
-  {
-    slitlight::ComputeBlockRanges(volume, this->NumberOfThreads);
-  }
-  const int bx = slitlight::BlockCount(volume.dims[0]), by = slitlight::BlockCount(volume.dims[1]);
-  impl.emptyRadius.resize(volume.blockRange.size() / 2);
-  impl.fineRadius.resize(static_cast<size_t>(slitlight::BlockCount(volume.dims[0], slitlight::FineShift)) *
-    slitlight::BlockCount(volume.dims[1], slitlight::FineShift) * volume.dims[2]);
+  const size_t perSlice =
+    static_cast<size_t>(slitlight::BlockCount(volume.dims[0])) * slitlight::BlockCount(volume.dims[1]);
+  impl.emptyRadius.resize(perSlice * volume.dims[2]);
   slitlight::ParallelFor(this->NumberOfThreads, 0, volume.dims[2], 4, [&](vtkIdType b, vtkIdType e) {
-    slitlight::EmptyRadius(impl.tables, volume.blockRange.data(), bx, by, static_cast<int>(b),
+    slitlight::EmptyRadius(impl.tables, volume.density.data(), volume.dims, static_cast<int>(b),
       static_cast<int>(e), impl.emptyRadius.data());
-    slitlight::FineEmptyRadius(impl.tables, volume.density.data(), volume.dims, static_cast<int>(b),
-      static_cast<int>(e), impl.fineRadius.data());
+  });
+  // (a second pass: a slab reads the slices around it)
+  impl.slabRadius.resize(impl.emptyRadius.size());
+  slitlight::ParallelFor(this->NumberOfThreads, 0, volume.dims[2], 4, [&](vtkIdType b, vtkIdType e) {
+    slitlight::SlabRadius(impl.emptyRadius.data(), perSlice, volume.dims[2], static_cast<int>(b),
+      static_cast<int>(e), impl.slabRadius.data());
   });
   impl.skipKey = key;
 }
