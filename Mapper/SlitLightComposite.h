@@ -167,63 +167,57 @@ struct SliceLookup
     return k + 1 + (whole >= 1.0f ? (whole < 1e8f ? static_cast<int>(whole) : 100000000) : 0);
   }
 
-  /// The view rays' step (index units per sample) for Skip: its reciprocal.
+  /// The view rays' step (index units per sample) for the skips: its reciprocal.
   void SetStep(const glm::vec3& d)
   {
     perStep.x = d.x != 0.0f ? 1.0f / d.x : 0.0f;
     perStep.y = d.y != 0.0f ? 1.0f / d.y : 0.0f;
+    perStep.z = d.z != 0.0f ? 1.0f / d.z : 0.0f;
   }
-  glm::vec2 perStep{ 0.0f };
+  glm::vec3 perStep{ 0.0f };
 
-  /// The block of cells that (x, y) lies in, as Locate() finds the cell.
-  SLITLIGHT_INLINE void Block(float x, float y, int& a, int& b) const
-  {
-    const Cell c = this->Locate(x, y);
-    a = c.i >> BlockShift;
-    b = c.j >> BlockShift;
-  }
 
-  /// The first sample after k (at p, moving d per sample, in an empty
-  /// block) that may lie outside the square of empty blocks around p's (and,
-  /// for a tilted plane, outside its cell in z): the ray's exit from it,
-  /// rounded down a little so that no sample beyond is missed.
-  SLITLIGHT_INLINE int PastBlock(const glm::vec3& p, const glm::vec3& d, int k) const
+  /// Skip for a tilted plane (sample k at cell c, index height z): the
+  /// square of empty blocks holds in the widest slab of slices around that
+  /// says so (SlabRadius), else in the two slices of the plane's cell; the
+  /// ray leaves at its exit from the square or from the slab's heights.
+  SLITLIGHT_INLINE int PastBlock(const Cell& c, float z, int k) const
   {
-    int a, b;
-    this->Block(p.x, p.y, a, b);
+    const int a = c.i >> BlockShift, b = c.j >> BlockShift;
     const size_t at = static_cast<size_t>(b) * bx + a;
     int reach = std::min(occ0[at], occ1[at]) - 1; // empty blocks on every side
-    float zLo = static_cast<float>(kCur), zHi = kCur + 1.0f; // a tilted plane's cells in z
-    if (S == Sampling::Free && nz > 1)
+    float zLo = static_cast<float>(kCur), zHi = kCur + 1.0f; // the cell's heights
+    const unsigned char* slabs[2] = { vol->slabRadius, vol->nearRadius };
+    const int halves[2] = { SlabHalf, NearHalf };
+    for (int n = 0; n < 2 && nz > 1; ++n)
     {
-      // The same square in the slices a block's height above and below is
-      // empty too where every one of them says so: the ray may cross them.
-      const int lo = std::max(0, kCur - SlabHalf), hi = std::min(nz - 1, kCur + 1 + SlabHalf);
-      const int r = vol->slabRadius[kCur * blocks + at];
+      const int r = slabs[n][kCur * blocks + at];
       if (r > 0)
       {
         reach = r - 1;
-        zLo = static_cast<float>(lo);
-        zHi = static_cast<float>(hi);
+        zLo = static_cast<float>(std::max(0, kCur - halves[n]));
+        zHi = static_cast<float>(std::min(nz - 1, kCur + 1 + halves[n]));
+        break;
       }
     }
-    // Exit from the cells [lo, hi) along one axis.
-    auto exit = [](float q, float dq, float lo, float hi) {
-      if (dq > 0.0f)
+    // The ray's exit from [lo, hi) along one axis, in samples (by the
+    // clamped position, which moves no faster).
+    auto exit = [](float q, float per, float lo, float hi) {
+      if (per > 0.0f)
       {
-        return (hi - q) / dq;
+        return (hi - q) * per;
       }
-      return dq < 0.0f ? (q - lo) / -dq : std::numeric_limits<float>::infinity();
+      return per < 0.0f ? (lo - q) * per : std::numeric_limits<float>::infinity();
     };
     const float size = static_cast<float>(1 << BlockShift);
-    float steps = std::min(exit(p.x, d.x, (a - reach) * size, (a + reach + 1) * size),
-      exit(p.y, d.y, (b - reach) * size, (b + reach + 1) * size));
-    if (S == Sampling::Free && nz > 1)
+    float steps = std::min(exit(c.x, perStep.x, (a - reach) * size, (a + reach + 1) * size),
+      exit(c.y, perStep.y, (b - reach) * size, (b + reach + 1) * size));
+    if (nz > 1)
     {
-      steps = std::min(steps, exit(std::min(std::max(p.z, 0.0f), zMax), d.z, zLo, zHi));
+      steps = std::min(steps, exit(std::min(std::max(z, 0.0f), zMax), perStep.z, zLo, zHi));
     }
-    const float whole = std::floor(steps * (1.0f - 1e-5f) - 1e-4f);
-    return whole >= 1.0f ? k + (whole < 1e8f ? static_cast<int>(whole) : 100000000) : k + 1;
+    const float whole = steps * (1.0f - 1e-5f) - 1e-4f; // (truncated: floor where it counts, >= 1)
+    return k + 1 + (whole >= 1.0f ? (whole < 1e8f ? static_cast<int>(whole) : 100000000) : 0);
   }
 
   SLITLIGHT_INLINE float Density(const Cell& c) const
@@ -419,7 +413,7 @@ void Renderer::Composite(const detail::Plane& plane, const CompositePlane& cp, S
         if (r > 0)
         {
           // Empty space: the light crosses it unchanged.
-          k = S == Sampling::Free ? look.PastBlock(p, depthStep, k) : look.Skip(k, r, c);
+          k = S == Sampling::Free ? look.PastBlock(c, p.z, k) : look.Skip(k, r, c);
           continue;
         }
         const int idx = sample(ray, p, c, i * du, view.tMin + fk * dt, lightT);

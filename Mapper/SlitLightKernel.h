@@ -50,9 +50,11 @@ struct Volume
   // EmptyRadius's distances (0: something to sample); null: no skipping.
   const unsigned char* emptyRadius = nullptr;
   int blocks[2] = { 0, 0 };
-  // Per block: the least emptyRadius over the slices SlabHalf below to
-  // SlabHalf + 1 above (a tilted plane's ray may cross them all).
+  // Per block: the least emptyRadius over the slices SlabHalf (NearHalf)
+  // below to SlabHalf + 1 (NearHalf + 1) above: a tilted plane's ray may
+  // cross them all.
   const unsigned char* slabRadius = nullptr;
+  const unsigned char* nearRadius = nullptr;
 };
 
 /// Turns a slice's bx x by blocks, 0 where occupied and 255 where empty,
@@ -104,19 +106,22 @@ std::vector<int> OccupiedUpTo(const TablesT& tab)
   return upTo;
 }
 
-/// A block's height in slices on either side of a tilted plane's cell that
-/// a skip may cross.
-constexpr int SlabHalf = 8; // (measured on the phantom at elevation 30: 4 and 16 skip less)
+/// The heights in slices on either side of a tilted plane's cell that a
+/// skip may cross: far from anything the wide slab, near a surface the
+/// narrow one (measured on the phantom at elevation 30: a wide slab of 4 or
+/// 16 skipped less than 8; the narrow one halved the skips).
+constexpr int SlabHalf = 8;
+constexpr int NearHalf = 2;
 
 /// SlabRadius of slices [kBegin, kEnd) from EmptyRadius's radius of all nz
-/// slices (perSlice blocks each): the least over slices k - SlabHalf to
-/// k + 1 + SlabHalf.
-inline void SlabRadius(const unsigned char* radius, size_t perSlice, int nz, int kBegin, int kEnd,
-  unsigned char* slab)
+/// slices (perSlice blocks each): the least over slices k - half to
+/// k + 1 + half.
+inline void SlabRadius(const unsigned char* radius, size_t perSlice, int nz, int half, int kBegin,
+  int kEnd, unsigned char* slab)
 {
   for (int k = kBegin; k < kEnd; ++k)
   {
-    const int lo = std::max(0, k - SlabHalf), hi = std::min(nz - 1, k + 1 + SlabHalf);
+    const int lo = std::max(0, k - half), hi = std::min(nz - 1, k + 1 + half);
     unsigned char* out = slab + k * perSlice;
     std::copy(radius + lo * perSlice, radius + (lo + 1) * perSlice, out);
     for (int kk = lo + 1; kk <= hi; ++kk)

@@ -116,7 +116,7 @@ struct vtkSlitLightVolumeMapper::Internals
   unsigned long tablesGeneration = 0;  // counts the rebuilds of tables
   // Empty-space skipping, per block and per fine block: the distance to a
   // non-empty one under the tables; kept while the volume and tables stand.
-  std::vector<unsigned char> emptyRadius, slabRadius;
+  std::vector<unsigned char> emptyRadius, slabRadius, nearRadius;
   std::array<unsigned long, 3> skipKey{}; // the volume, its generation, the tables' generation
   vtkNew<vtkFloatArray> rgba;          // the output image's pixels
   std::vector<unsigned char> texture; // what Render() draws
@@ -657,6 +657,7 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
     kv.blocks[1] = slitlight::BlockCount(volume->dims[1]);
     kv.emptyRadius = impl.emptyRadius.data();
     kv.slabRadius = impl.slabRadius.data();
+    kv.nearRadius = impl.nearRadius.data();
   }
   std::copy(volume->dims, volume->dims + 3, kv.dims);
   kernel.vol = &kv;
@@ -816,9 +817,13 @@ void vtkSlitLightVolumeMapper::UpdateEmptySpace(slitlight::Prepared& volume)
   });
   // (a second pass: a slab reads the slices around it)
   impl.slabRadius.resize(impl.emptyRadius.size());
+  impl.nearRadius.resize(impl.emptyRadius.size());
   slitlight::ParallelFor(this->NumberOfThreads, 0, volume.dims[2], 4, [&](vtkIdType b, vtkIdType e) {
-    slitlight::SlabRadius(impl.emptyRadius.data(), perSlice, volume.dims[2], static_cast<int>(b),
+    const int nz = volume.dims[2];
+    slitlight::SlabRadius(impl.emptyRadius.data(), perSlice, nz, slitlight::SlabHalf, static_cast<int>(b),
       static_cast<int>(e), impl.slabRadius.data());
+    slitlight::SlabRadius(impl.emptyRadius.data(), perSlice, nz, slitlight::NearHalf, static_cast<int>(b),
+      static_cast<int>(e), impl.nearRadius.data());
   });
   impl.skipKey = key;
 }
