@@ -64,7 +64,7 @@ inline void CentralDifferences(
 /// lowest and highest density of the voxels its cells interpolate (the
 /// cells' corners, so one voxel wider than the block on the far sides).
 /// Blocks of 2 x 2 cells leave few empty samples inside occupied ones
-/// (measured against 8 x 8: 40% fewer samples a CThead frame).
+/// (a CThead frame: 224,000 samples against 463,000 with 8 x 8 blocks).
 constexpr int BlockShift = 1;
 
 inline int BlockCount(int voxels)
