@@ -465,7 +465,7 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
   kernel.opt.shadows = this->Shadows != 0;
   kernel.opt.shade = shade;
   kernel.opt.termination = static_cast<float>(this->TerminationThreshold);
-  kernel.opt.doubleAccumulation = this->DoublePrecision != 0;
+  kernel.opt.doubleAccumulation = this->DoubleAccumulation || this->DoublePrecision;
   kernel.opt.exactPow = this->DoublePrecision != 0;
   kernel.opt.lightRaySpacing = this->LightRaySpacing;
 
@@ -1009,6 +1009,7 @@ void vtkSlitLightVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "GradientEstimator: "
      << (this->GradientEstimator == SOBEL ? "Sobel" : "central differences") << "\n";
   os << indent << "LightRaySpacing: " << this->LightRaySpacing << "\n";
+  os << indent << "DoubleAccumulation: " << this->DoubleAccumulation << "\n";
   os << indent << "DoublePrecision: " << this->DoublePrecision << "\n";
   os << indent << "EmptySpaceSkipping: " << this->EmptySpaceSkipping << "\n";
   os << indent << "ResliceObliqueViews: " << this->ResliceObliqueViews << "\n";

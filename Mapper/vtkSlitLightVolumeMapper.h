@@ -183,8 +183,21 @@ public:
 
   ///@{
   /**
-   * Accumulate the view rays (ABSORP_PATH2) in double and evaluate the
-   * specular power exactly (default off: float and a 16384-entry table).
+   * Accumulate the view rays (ABSORP_PATH2: transmittance and colour) in
+   * double (default on). Off: float, which loses tiny opacities (1e-7 per
+   * sample over 10,000 samples comes out 19% high); double cost about 2%
+   * more instructions a frame (callgrind, CThead, Balanced).
+   */
+  vtkSetClampMacro(DoubleAccumulation, vtkTypeBool, 0, 1);
+  vtkGetMacro(DoubleAccumulation, vtkTypeBool);
+  vtkBooleanMacro(DoubleAccumulation, vtkTypeBool);
+  ///@}
+
+  ///@{
+  /**
+   * The reference's arithmetic: double accumulation whatever
+   * DoubleAccumulation says, and the specular power evaluated exactly
+   * (default off: a 16384-entry table).
    */
   vtkSetClampMacro(DoublePrecision, vtkTypeBool, 0, 1);
   vtkGetMacro(DoublePrecision, vtkTypeBool);
@@ -350,6 +363,7 @@ protected:
   int PlaneSampling = PIXEL_PLANES;
   int GradientEstimator = CENTRAL_DIFFERENCES;
   double LightRaySpacing = 1.0;
+  vtkTypeBool DoubleAccumulation = 1;
   vtkTypeBool DoublePrecision = 0;
   vtkTypeBool EmptySpaceSkipping = 1;
   vtkTypeBool ResliceObliqueViews = 1;

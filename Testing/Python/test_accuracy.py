@@ -198,12 +198,14 @@ def test_empty_space_skipping_is_exact(view):
     assert (on[..., :3].max(axis=2) > 0.05).mean() > 0.2  # something to skip around
 
 
-def test_double_precision_changes_balanced_very_little(scene):
+def test_double_accumulation_changes_balanced_very_little(scene):
     # Measured: RMS 1.7e-08 between float and double accumulation at Balanced.
     balanced = scene.mapper.PRESET_BALANCED
-    single = scene.render(balanced, DoublePrecision=0)
-    double = scene.render(balanced, DoublePrecision=1)
+    single = scene.render(balanced, DoubleAccumulation=0)
+    double = scene.render(balanced, DoubleAccumulation=1)
     assert 0.0 < rms(single, double) < 1e-5  # > 0: the knob is wired to the kernel
+    exact = scene.render(balanced, DoublePrecision=1)  # and the exact specular power
+    assert 0.0 < rms(double, exact) < 1e-5
 
 
 def test_the_reference_keeps_its_sample_distances(scene):

@@ -47,9 +47,11 @@ def test_zero_absorption_is_scattering_only_and_casts_no_shadow():
     lit = s.render()
     assert lit[..., 3].max() == 0.0  # nothing absorbs
     light.SetFocalPoint(1.0, 0.2, 0.0)  # from the side
-    np.testing.assert_array_equal(s.render(), lit)
+    # (to float rounding: the side light's sweep and the direct pass sum in
+    # different orders and precisions; measured 1.8e-7 apart)
+    np.testing.assert_allclose(s.render(), lit, rtol=1e-6, atol=0)
     s.mapper.ShadowsOff()
-    np.testing.assert_array_equal(s.render(), lit)
+    np.testing.assert_allclose(s.render(), lit, rtol=1e-6, atol=0)
     c = slab(16, 0.0)
     c.mapper.SetScatteringFunction(constant_scattering(0.01))
     directional(c.ren, (0.0, 1.0, 0.0))
@@ -74,16 +76,21 @@ def test_full_absorption_shows_and_lights_only_the_first_plane(travel):
         assert (row[2:] == 0.0).all()
 
 
-def homogeneous_column(opacity, n, light_travel, threads=0, double=True):
+def homogeneous_column(opacity, n, light_travel, threads=0, precision="reference"):
+    """precision: "reference" (DoublePrecision), "default" (the mapper's
+    defaults: double accumulation) or "float" (DoubleAccumulation off)."""
     a = np.ones((2, n, 2), np.float32)
     s = Scene(volume_from_array(a), step_property(threshold=0.5, opacity=opacity, unit=1.0), 2, 2)
     s.mapper.SetNumberOfThreads(threads)
-    s.mapper.SetDoublePrecision(double)
+    if precision == "reference":
+        s.mapper.SetDoublePrecision(1)
+    elif precision == "float":
+        s.mapper.SetDoubleAccumulation(0)
     directional(s.ren, light_travel)
     return s
 
 
-def tiny_opacity_errors(alpha, double, n=10000):
+def tiny_opacity_errors(alpha, precision, n=10000):
     """Relative errors against log-space accumulation in double: of the
     column's opacity 1 - (1 - a)^N; of its colour with a headlight,
     sum_k a (1 - a/2) (1 - a)^(2k); of its colour lit from behind, where every
@@ -91,25 +98,28 @@ def tiny_opacity_errors(alpha, double, n=10000):
     log_t = math.log1p(-alpha)
     k = np.arange(n, dtype=np.float64)
     lit = alpha * (1 - alpha / 2)
-    px = homogeneous_column(alpha, n, (0.0, 1.0, 0.0), double=double).render()[0, 0]
-    back = homogeneous_column(alpha, n, (0.0, -1.0, 0.0), double=double).render()[0, 0]
+    px = homogeneous_column(alpha, n, (0.0, 1.0, 0.0), precision=precision).render()[0, 0]
+    back = homogeneous_column(alpha, n, (0.0, -1.0, 0.0), precision=precision).render()[0, 0]
     return np.abs([px[3] / -math.expm1(n * log_t) - 1.0,
                    px[0] / float(np.sum(lit * np.exp(2.0 * k * log_t))) - 1.0,
                    back[0] / (n * lit * math.exp((n - 1) * log_t)) - 1.0])
 
 
+@pytest.mark.parametrize("precision", ["reference", "default"])
 @pytest.mark.parametrize("alpha", [1e-7, 1e-5, 1e-3])
-def test_tiny_opacity_over_ten_thousand_planes_follows_the_closed_form(alpha):
-    # DoublePrecision (view rays in double; the light rays stay float): measured 1.6e-4 at most.
-    assert tiny_opacity_errors(alpha, double=True).max() < 3e-4
+def test_tiny_opacity_over_ten_thousand_planes_follows_the_closed_form(alpha, precision):
+    # View rays in double (the default since DoubleAccumulation; the light
+    # rays stay float): measured 1.6e-4 at most.
+    assert tiny_opacity_errors(alpha, precision).max() < 3e-4
 
 
 @pytest.mark.parametrize("alpha", [
     pytest.param(1e-7, marks=pytest.mark.xfail(strict=True, reason="float view rays: 1 - 1e-7 rounds to "
                                                "1 - 1.19e-7, the opacity comes out 19% high")),
     1e-3])
-def test_tiny_opacity_in_the_default_float_precision(alpha):
-    assert tiny_opacity_errors(alpha, double=False).max() < 3e-4
+def test_tiny_opacity_with_float_accumulation(alpha):
+    # The documented limit of DoubleAccumulation off.
+    assert tiny_opacity_errors(alpha, "float").max() < 3e-4
 
 
 def test_transmittance_underflow_does_not_slow_the_kernel():

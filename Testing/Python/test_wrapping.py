@@ -57,6 +57,7 @@ def test_defaults(mapper):
     assert mapper.GetGradientEstimator() == mapper.CENTRAL_DIFFERENCES
     assert mapper.GetLightRaySpacing() == 1.0
     assert mapper.GetDoublePrecision() == 0
+    assert mapper.GetDoubleAccumulation() == 1
     assert mapper.GetEmptySpaceSkipping() == 1
     assert mapper.GetAutoAdjustSampleDistances() == 1
 
@@ -72,6 +73,7 @@ def test_defaults(mapper):
     ("GradientEstimator", 1),
     ("LightRaySpacing", 0.5),
     ("DoublePrecision", 1),
+    ("DoubleAccumulation", 0),
     ("EmptySpaceSkipping", 0),
 ])
 def test_setter_getter_round_trip(mapper, name, value):
