@@ -81,7 +81,7 @@ def test_the_reference_is_lit(reference):
 
 def test_the_reference_has_converged(scene, reference):
     # Halving the reference's step again (32 -> 64 samples per voxel) changes
-    # it by less than 1/4096 = 2.4e-04 RMS (measured here with 8 -> 16: 2.2e-05).
+    # it by less than 1/4096 = 2.4e-04 RMS (measured here at cb342aa: 5.3e-06).
     scene.mapper.SetPreset(scene.mapper.PRESET_REFERENCE)
     finer = scene.render(scene.mapper.PRESET_REFERENCE, SamplesPerVoxel=2 * scene.mapper.GetSamplesPerVoxel())
     assert rms(finer, reference) < 1.0 / 4096
@@ -89,8 +89,10 @@ def test_the_reference_has_converged(scene, reference):
 
 # Measured RMS against the reference, everything else at the reference's
 # settings, at 0.5, 1, 2, 4 samples per voxel: 9.0e-03, 1.0e-03, 2.3e-04,
-# 5.9e-05; observed orders (log2 of successive ratios) 3.1, 2.1, 2.0. The
-# bound is 1.5, three quarters of the smallest (first order would fail it).
+# 5.9e-05 when the bound was set (an earlier reference); observed orders (log2 of
+# successive ratios) 3.1, 2.1, 2.0. Against the 32-samples reference (cb342aa):
+# 9.02e-03, 1.04e-03, 2.53e-04, 8.17e-05, orders 3.12, 2.04, 1.63. The bound
+# is 1.5, set at three quarters of the smallest order then (first order would fail it).
 SAMPLES = (0.5, 1.0, 2.0, 4.0)
 MIN_ORDER = 1.5
 
@@ -155,7 +157,8 @@ def test_error_falls_as_the_plane_spacing_is_refined(volume, min_order):
 
 
 # Measured RMS against the reference: fast 3.58e-02, balanced 3.45e-02,
-# accurate 2.3e-04; the bounds are 1.5x those. Fast and Balanced are close
+# accurate 2.3e-04 (2.52e-04 against the 32-samples reference, cb342aa); the
+# bounds are 1.5x the first values. Fast and Balanced are close
 # here: both use slice planes, whose bilinear resampling of the image (a
 # voxel covers two pixels) dominates their error on this small scene.
 PRESET_BOUNDS = {"FAST": 5.4e-02, "BALANCED": 5.2e-02, "ACCURATE": 3.5e-04}
