@@ -71,15 +71,6 @@ struct SliceLookup
     nz = v.dims[2];
     zMax = static_cast<float>(nz - 1);
     kCur = -1;
-    if (v.emptyRadius)
-    {
-      bx = v.blocks[0];
-      const int n0 = S == Sampling::Nearest ? (plane.f < 0.5f ? plane.k0 : plane.k1) : plane.k0;
-      const int n1 = S == Sampling::Between ? plane.k1 : n0; // the slices read
-      occ0 = v.emptyRadius + n0 * blocks;
-      occ1 = v.emptyRadius + n1 * blocks;
-    }
-    const size_t slice = static_cast<size_t>(v.dims[0]) * v.dims[1];
     nx = v.dims[0];
     di = v.dims[0] > 1 ? 1 : 0;
     dj = v.dims[1] > 1 ? v.dims[0] : 0;
@@ -93,6 +84,12 @@ struct SliceLookup
     }
     d0 = v.density + k0 * slice;
     d1 = v.density + k1 * slice;
+    if (v.emptyRadius)
+    {
+      bx = v.blocks[0];
+      occ0 = v.emptyRadius + k0 * blocks;
+      occ1 = v.emptyRadius + (S == Sampling::Between ? k1 : k0) * blocks; // the slices read
+    }
     g0 = v.gradient ? v.gradient + 3 * plane.k0 * slice : nullptr;
     g1 = v.gradient ? v.gradient + 3 * plane.k1 * slice : nullptr;
   }
@@ -150,19 +147,37 @@ struct SliceLookup
 
   /// The first sample after k (at cell c, in a block at distance r > 0)
   /// that may lie outside the square of empty blocks around c's: the ray's
-  /// exit from it (by the clamped position, which moves no faster).
+  /// exit from it.
   SLITLIGHT_INLINE int Skip(int k, int r, const Cell& c) const
+  {
+    return After(k, this->SquareExit(c, r - 1));
+  }
+
+  /// The samples from c to the ray's exit from the square of blocks within
+  /// reach of c's (by the clamped position, which moves no faster).
+  SLITLIGHT_INLINE float SquareExit(const Cell& c, int reach) const
   {
     const float size = static_cast<float>(1 << BlockShift);
     const int a = c.i >> BlockShift, b = c.j >> BlockShift;
-    auto exit = [&](float q, float per, int block) {
-      if (per > 0.0f)
-      {
-        return ((block + r) * size - q) * per;
-      }
-      return per < 0.0f ? ((block - r + 1) * size - q) * per : std::numeric_limits<float>::infinity();
-    };
-    const float steps = std::min(exit(c.x, perStep.x, a), exit(c.y, perStep.y, b));
+    return std::min(Exit(c.x, perStep.x, (a - reach) * size, (a + reach + 1) * size),
+      Exit(c.y, perStep.y, (b - reach) * size, (b + reach + 1) * size));
+  }
+
+  /// The ray's exit from [lo, hi) along one axis, in samples (per: the
+  /// reciprocal of its step along it).
+  static SLITLIGHT_INLINE float Exit(float q, float per, float lo, float hi)
+  {
+    if (per > 0.0f)
+    {
+      return (hi - q) * per;
+    }
+    return per < 0.0f ? (lo - q) * per : std::numeric_limits<float>::infinity();
+  }
+
+  /// The first sample after k that may lie beyond an exit `steps` samples
+  /// away, rounded down a little so that no sample inside is missed.
+  static SLITLIGHT_INLINE int After(int k, float steps)
+  {
     const float whole = steps * (1.0f - 1e-5f) - 1e-4f; // (truncated: floor where it counts, >= 1)
     return k + 1 + (whole >= 1.0f ? (whole < 1e8f ? static_cast<int>(whole) : 100000000) : 0);
   }
@@ -176,15 +191,13 @@ struct SliceLookup
   }
   glm::vec3 perStep{ 0.0f };
 
-
   /// Skip for a tilted plane (sample k at cell c, index height z): the
   /// square of empty blocks holds in the widest slab of slices around that
   /// says so (SlabRadius), else in the two slices of the plane's cell; the
   /// ray leaves at its exit from the square or from the slab's heights.
-  SLITLIGHT_INLINE int PastBlock(const Cell& c, float z, int k) const
+  SLITLIGHT_INLINE int SkipTilted(const Cell& c, float z, int k) const
   {
-    const int a = c.i >> BlockShift, b = c.j >> BlockShift;
-    const size_t at = static_cast<size_t>(b) * bx + a;
+    const size_t at = static_cast<size_t>(c.j >> BlockShift) * bx + (c.i >> BlockShift);
     int reach = std::min(occ0[at], occ1[at]) - 1; // empty blocks on every side
     float zLo = static_cast<float>(kCur), zHi = kCur + 1.0f; // the cell's heights
     const unsigned char* slabs[2] = { vol->slabRadius, vol->nearRadius };
@@ -200,24 +213,12 @@ struct SliceLookup
         break;
       }
     }
-    // The ray's exit from [lo, hi) along one axis, in samples (by the
-    // clamped position, which moves no faster).
-    auto exit = [](float q, float per, float lo, float hi) {
-      if (per > 0.0f)
-      {
-        return (hi - q) * per;
-      }
-      return per < 0.0f ? (lo - q) * per : std::numeric_limits<float>::infinity();
-    };
-    const float size = static_cast<float>(1 << BlockShift);
-    float steps = std::min(exit(c.x, perStep.x, (a - reach) * size, (a + reach + 1) * size),
-      exit(c.y, perStep.y, (b - reach) * size, (b + reach + 1) * size));
+    float steps = this->SquareExit(c, reach);
     if (nz > 1)
     {
-      steps = std::min(steps, exit(std::min(std::max(z, 0.0f), zMax), perStep.z, zLo, zHi));
+      steps = std::min(steps, Exit(std::min(std::max(z, 0.0f), zMax), perStep.z, zLo, zHi));
     }
-    const float whole = steps * (1.0f - 1e-5f) - 1e-4f; // (truncated: floor where it counts, >= 1)
-    return k + 1 + (whole >= 1.0f ? (whole < 1e8f ? static_cast<int>(whole) : 100000000) : 0);
+    return After(k, steps);
   }
 
   SLITLIGHT_INLINE float Density(const Cell& c) const
@@ -413,7 +414,7 @@ void Renderer::Composite(const detail::Plane& plane, const CompositePlane& cp, S
         if (r > 0)
         {
           // Empty space: the light crosses it unchanged.
-          k = S == Sampling::Free ? look.PastBlock(c, p.z, k) : look.Skip(k, r, c);
+          k = S == Sampling::Free ? look.SkipTilted(c, p.z, k) : look.Skip(k, r, c);
           continue;
         }
         const int idx = sample(ray, p, c, i * du, view.tMin + fk * dt, lightT);
