@@ -89,6 +89,13 @@ struct SliceLookup
       bx = v.blocks[0];
       occ0 = v.emptyRadius + k0 * blocks;
       occ1 = v.emptyRadius + (S == Sampling::Between ? k1 : k0) * blocks; // the slices read
+      // Every ray reads its slice's map at random columns: ask for all of it
+      // now (a miss on it was the costliest load of a plane).
+      for (size_t b = 0; b < blocks; b += 64)
+      {
+        SLITLIGHT_PREFETCH(occ0 + b);
+        SLITLIGHT_PREFETCH(occ1 + b);
+      }
     }
     g0 = v.gradient ? v.gradient + 3 * plane.k0 * slice : nullptr;
     g1 = v.gradient ? v.gradient + 3 * plane.k1 * slice : nullptr;
@@ -247,17 +254,28 @@ struct SliceLookup
   }
 
   /// One slice's gradient at c (named functions, not lambdas: GCC left a
-  /// lambda here out of line).
+  /// lambda here out of line). Each corner is read as four floats, its xyz
+  /// and the next voxel's x (the gradient array has a float of padding), so
+  /// the three components interpolate together.
   SLITLIGHT_INLINE glm::vec3 Bilinear3(const float* g, const Cell& c) const
   {
     const float* p = g + 3 * c.at;
     const int i3 = 3 * di, j3 = 3 * dj;
-    glm::vec3 r;
-    for (int n = 0; n < 3; ++n)
-    {
-      r[n] = Lerp(Lerp(p[n], p[i3 + n], c.fx), Lerp(p[j3 + n], p[j3 + i3 + n], c.fx), c.fy);
-    }
-    return r;
+    const glm::vec4 a = Lerp4(Load4(p), Load4(p + i3), c.fx);
+    const glm::vec4 b = Lerp4(Load4(p + j3), Load4(p + j3 + i3), c.fx);
+    return glm::vec3(Lerp4(a, b, c.fy));
+  }
+
+  static SLITLIGHT_INLINE glm::vec4 Load4(const float* p)
+  {
+    glm::vec4 v;
+    std::memcpy(&v, p, sizeof v);
+    return v;
+  }
+
+  static SLITLIGHT_INLINE glm::vec4 Lerp4(const glm::vec4& a, const glm::vec4& b, float f)
+  {
+    return a + (b - a) * f;
   }
 };
 
@@ -269,7 +287,7 @@ struct Shader
   glm::mat3 toView{ 1.0f };  // index gradient -> (u, t, up)
   glm::vec3 lightDir{ 0.0f }; // directional: unit vector to the light
   glm::vec2 lightPos{ 0.0f }; // positional: (u, t) of the slit
-  float diffuse = 0.0f, specular = 0.0f, power = 1.0f;
+  float power = 1.0f;
   const float* powTable = nullptr; // x^power on [0, 1], powSize entries; null: std::pow
   int powSize = 0;
 
@@ -284,15 +302,15 @@ struct Shader
     return Lerp(powTable[i], powTable[i + 1], c - i);
   }
 
-  /// The Phong weight of a sample with index gradient g at (u, t): diffuse
-  /// x reflectance plus specular x alpha, per colour channel.
-  SLITLIGHT_INLINE glm::vec3 Phong(const glm::vec3& g, float u, float t, const float* reflectance, float alpha) const
+  /// The Phong weights of a sample with index gradient g at (u, t):
+  /// max(N.L, 0) for the diffuse term and (R.V)^power for the specular one.
+  SLITLIGHT_INLINE glm::vec2 Phong(const glm::vec3& g, float u, float t) const
   {
     glm::vec3 n = toView * g;
     const float len2 = glm::dot(n, n);
     if (!(len2 > 1e-24f))
     {
-      return glm::vec3(0.0f); // no surface: no reflection (and no NaN)
+      return glm::vec2(0.0f); // no surface: no reflection (and no NaN)
     }
     n *= 1.0f / std::sqrt(len2);
     if (n.y > 0.0f)
@@ -307,12 +325,11 @@ struct Shader
       l = d > 0.0f ? glm::vec3(toLight / d, 0.0f) : glm::vec3(0.0f, -1.0f, 0.0f);
     }
     const float ndotl = glm::dot(n, l);
-    glm::vec3 w = diffuse * std::max(ndotl, 0.0f) * glm::vec3(reflectance[0], reflectance[1], reflectance[2]);
+    glm::vec2 w(std::max(ndotl, 0.0f), 0.0f);
     if (H == Shading::Phong)
     {
       // R.V with V = (0, -1, 0): minus the t component of R = 2 (n.l) n - l.
-      const float rdotv = std::max(-(2.0f * ndotl * n.y - l.y), 0.0f);
-      w += glm::vec3(specular * alpha * this->Pow(rdotv));
+      w.y = this->Pow(std::max(-(2.0f * ndotl * n.y - l.y), 0.0f));
     }
     return w;
   }
@@ -332,8 +349,6 @@ void Renderer::Composite(const detail::Plane& plane, const CompositePlane& cp, S
     shader.toView = glm::mat3(view.gradientToView);
     shader.lightDir = glm::vec3(-static_cast<float>(light.direction.x), -static_cast<float>(light.direction.y), 0.0f);
     shader.lightPos = glm::vec2(light.position);
-    shader.diffuse = refl.diffuse;
-    shader.specular = refl.specular;
     shader.power = refl.power;
     if (H == Shading::Phong && !lookup->pow.empty())
     {
@@ -343,12 +358,9 @@ void Renderer::Composite(const detail::Plane& plane, const CompositePlane& cp, S
   }
   const bool region = vol->region.active;
   const float* viewAlpha = tab->viewAlpha.data();
-  const float* scattering = tab->scattering.data();
-  const float* reflectance = tab->reflectance.data();
-  const float* litWeight = tab->litWeight.data();
+  const SampleLight* sampleLight = lookup->sampleLight.data();
   const unsigned char* empty = tab->empty.data();
   const float scale = static_cast<float>(tab->size - 1);
-  const glm::vec3 lightColor = light.color, ambient = light.ambient;
   const float term = opt.termination;
   const float du = static_cast<float>(view.du), dt = static_cast<float>(view.dt);
 
@@ -374,15 +386,18 @@ void Renderer::Composite(const detail::Plane& plane, const CompositePlane& cp, S
     {
       return -1; // empty space: nothing absorbed, scattered or reflected
     }
-    const float* sc = scattering + 3 * idx;
-    const float* rf = reflectance + 3 * idx;
-    const float lit = I == Incident::Unshadowed ? incident : incident * litWeight[idx];
-    glm::vec3 e = lit * lightColor * glm::vec3(sc[0], sc[1], sc[2]) +
-      ambient * glm::vec3(rf[0], rf[1], rf[2]);
+    const SampleLight& sl = sampleLight[idx];
+    glm::vec4 lit = sl.scatter;
     if (H != Shading::Off && incident > 0.0f)
     {
-      e += lit * lightColor * shader.Phong(look.Gradient(c), u, t, rf, viewAlpha[idx]);
+      const glm::vec2 w = shader.Phong(look.Gradient(c), u, t);
+      lit += w.x * sl.diffuse;
+      if (H == Shading::Phong)
+      {
+        lit += w.y * sl.specular;
+      }
     }
+    const glm::vec4 e = incident * lit + sl.ambient;
     ray.r += ray.T * e.x;
     ray.g += ray.T * e.y;
     ray.b += ray.T * e.z;

@@ -33,6 +33,13 @@
 #define SLITLIGHT_INLINE inline
 #endif
 
+// A hint that memory will be read soon (no effect where unsupported).
+#if defined(__GNUC__) || defined(__clang__)
+#define SLITLIGHT_PREFETCH(p) __builtin_prefetch(p)
+#else
+#define SLITLIGHT_PREFETCH(p) ((void)(p))
+#endif
+
 namespace slitlight
 {
 
@@ -297,9 +304,21 @@ struct CompositePlane
 
 /// Tables that depend on the frame's step and reflection, built once per
 /// frame by Renderer::PrepareFrame.
+/// What a sample of one density returns towards the viewer per unit of
+/// incident light, with the frame's light colour, reflection coefficients
+/// and self-shadowing (Tables::litWeight) folded in (rgb in x, y, z).
+struct SampleLight
+{
+  glm::vec4 scatter{ 0.0f };  // f_s
+  glm::vec4 diffuse{ 0.0f };  // times max(N.L, 0)
+  glm::vec4 specular{ 0.0f }; // times (R.V)^power
+  glm::vec4 ambient{ 0.0f };  // unshadowed, not times the incident light
+};
+
 struct FrameTables
 {
   std::vector<float> stepTransmittance; // light transmittance over one view step, per density
+  std::vector<SampleLight> sampleLight; // per density
   std::vector<float> pow;               // x^SpecularPower on [0, 1] (empty: exact pow)
   float powOf = 0.0f;                   // the power it was built for
 };
@@ -590,6 +609,19 @@ public:
       {
         lookup.pow[i] = std::pow(static_cast<float>(i) / (n - 1), refl.power);
       }
+    }
+    lookup.sampleLight.resize(tab->size);
+    const glm::vec4 color(light.color, 0.0f), ambient(light.ambient, 0.0f);
+    for (int i = 0; i < tab->size; ++i)
+    {
+      const glm::vec4 sc(tab->scattering[3 * i], tab->scattering[3 * i + 1], tab->scattering[3 * i + 2], 0.0f);
+      const glm::vec4 rf(tab->reflectance[3 * i], tab->reflectance[3 * i + 1], tab->reflectance[3 * i + 2], 0.0f);
+      const glm::vec4 lit = tab->litWeight[i] * color;
+      SampleLight& l = lookup.sampleLight[i];
+      l.scatter = lit * sc;
+      l.diffuse = refl.diffuse * lit * rf;
+      l.specular = (refl.specular * tab->viewAlpha[i]) * lit;
+      l.ambient = ambient * rf;
     }
   }
 

@@ -54,7 +54,7 @@ void ParallelFor(int threads, vtkIdType first, vtkIdType last, vtkIdType grain, 
 /// Gradients by central differences, or by the 3x3x3 Sobel operator.
 inline void ComputeGradients(Prepared& v, bool sobel, int threads)
 {
-  v.gradient.resize(3 * v.density.size());
+  v.gradient.resize(3 * v.density.size() + 1); // (+1: SliceLookup reads four floats a voxel)
   v.sobel = sobel;
   ParallelFor(threads, 0, v.dims[2], 1, [&](vtkIdType b, vtkIdType e) {
     (sobel ? slitlight::SobelGradient : slitlight::CentralDifferences)(
