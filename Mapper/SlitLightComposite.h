@@ -60,6 +60,7 @@ struct SliceLookup
   int di = 0, dj = 0;                       // offsets to the next voxel in x and y (0 for one voxel)
   float xMax = 0.0f, yMax = 0.0f;
   const unsigned char *occ0 = nullptr, *occ1 = nullptr; // the slices' EmptyRadius (null: no skipping)
+  const unsigned char *run0 = nullptr, *run1 = nullptr; // the slices' RunAhead (null: none)
   int bx = 0;
 
   void SetUp(const Plane& plane)
@@ -89,6 +90,11 @@ struct SliceLookup
       bx = v.blocks[0];
       occ0 = v.emptyRadius + k0 * blocks;
       occ1 = v.emptyRadius + (S == Sampling::Between ? k1 : k0) * blocks; // the slices read
+      if (v.runAhead)
+      {
+        run0 = v.runAhead + k0 * blocks;
+        run1 = v.runAhead + (S == Sampling::Between ? k1 : k0) * blocks;
+      }
       // Every ray reads its slice's map at random columns: ask for all of it
       // now (a miss on it was the costliest load of a plane).
       for (size_t b = 0; b < blocks; b += 64)
@@ -157,7 +163,29 @@ struct SliceLookup
   /// exit from it.
   SLITLIGHT_INLINE int Skip(int k, int r, const Cell& c) const
   {
-    return After(k, this->SquareExit(c, r - 1));
+    float steps = this->SquareExit(c, r - 1);
+    if (run0 && r > RunReach)
+    {
+      // Or the exit from the strip of empty blocks ahead, if further (the
+      // ray lies in both empty regions up to its exit from either).
+      const size_t at = static_cast<size_t>(c.j >> BlockShift) * bx + (c.i >> BlockShift);
+      const int n = S == Sampling::Between ? std::min(run0[at], run1[at]) : run0[at];
+      steps = std::max(steps, this->StripExit(c, n));
+    }
+    return After(k, steps);
+  }
+
+  /// The samples from c to the ray's exit from the strip of n blocks
+  /// (RunAhead, with the RunReach blocks on either side and at its ends).
+  SLITLIGHT_INLINE float StripExit(const Cell& c, int n) const
+  {
+    const float size = static_cast<float>(1 << BlockShift);
+    const int a = c.i >> BlockShift, b = c.j >> BlockShift;
+    int loA = a - RunReach, hiA = a + RunReach + 1, loB = b - RunReach, hiB = b + RunReach + 1;
+    int& lo = vol->runAxis == 0 ? loA : loB;
+    int& hi = vol->runAxis == 0 ? hiA : hiB;
+    (vol->runSign > 0 ? hi : lo) += vol->runSign * (n - 1);
+    return std::min(Exit(c.x, perStep.x, loA * size, hiA * size), Exit(c.y, perStep.y, loB * size, hiB * size));
   }
 
   /// The samples from c to the ray's exit from the square of blocks within

@@ -62,6 +62,9 @@ struct Volume
   // cross them all.
   const unsigned char* slabRadius = nullptr;
   const unsigned char* nearRadius = nullptr;
+  // Per block: RunAhead along runAxis in direction runSign (null: none).
+  const unsigned char* runAhead = nullptr;
+  int runAxis = 1, runSign = 1;
 };
 
 /// Turns a slice's bx x by blocks, 0 where occupied and 255 where empty,
@@ -137,6 +140,40 @@ inline void SlabRadius(const unsigned char* radius, size_t perSlice, int nz, int
       for (size_t b = 0; b < perSlice; ++b)
       {
         out[b] = std::min(out[b], r[b]);
+      }
+    }
+  }
+}
+
+/// The half-width in blocks of the strips RunAhead measures: a ray at 10
+/// degrees to a strip's axis stays in it for at least 11 blocks.
+constexpr int RunReach = 2;
+
+/// For each block of slices [kBegin, kEnd) (bx x by blocks each, radius
+/// from EmptyRadius): how many blocks in a row, from this one along grid
+/// axis `axis` (0: x, 1: y) in direction `sign`, have every block within
+/// RunReach of them empty (at most 255; 0 if this one has not). Rays that
+/// pass a surface at a few blocks' distance cross the whole strip in one
+/// skip, where the squares of ChebyshevRadius shrink to the distance.
+inline void RunAhead(const unsigned char* radius, int bx, int by, int axis, int sign, int kBegin,
+  int kEnd, unsigned char* run)
+{
+  const size_t perSlice = static_cast<size_t>(bx) * by;
+  const int along = axis == 0 ? bx : by, across = axis == 0 ? by : bx;
+  const size_t stepAlong = axis == 0 ? 1 : bx, stepAcross = axis == 0 ? bx : 1;
+  for (int k = kBegin; k < kEnd; ++k)
+  {
+    const unsigned char* r = radius + k * perSlice;
+    unsigned char* out = run + k * perSlice;
+    for (int c = 0; c < across; ++c)
+    {
+      int n = 0; // the run from the previous block on
+      for (int m = 0; m < along; ++m)
+      {
+        const int a = sign > 0 ? along - 1 - m : m; // from the far end backwards
+        const size_t at = c * stepAcross + a * stepAlong;
+        n = r[at] > RunReach ? std::min(n + 1, 255) : 0;
+        out[at] = static_cast<unsigned char>(n);
       }
     }
   }

@@ -118,6 +118,8 @@ struct vtkSlitLightVolumeMapper::Internals
   // non-empty one under the tables; kept while the volume and tables stand.
   std::vector<unsigned char> emptyRadius, slabRadius, nearRadius;
   std::array<unsigned long, 3> skipKey{}; // the volume, its generation, the tables' generation
+  std::vector<unsigned char> runAhead;    // RunAhead for the last view's direction
+  std::array<unsigned long, 5> runKey{};  // skipKey, the axis and the direction + 1
   vtkNew<vtkFloatArray> rgba;          // the output image's pixels
   std::vector<unsigned char> texture; // what Render() draws
   std::vector<float> coarse;          // the computed pixels at an image sample distance > 1
@@ -658,6 +660,14 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
     kv.emptyRadius = impl.emptyRadius.data();
     kv.slabRadius = impl.slabRadius.data();
     kv.nearRadius = impl.nearRadius.data();
+    if (!tilted)
+    {
+      // A plane's view rays all run (nearly) one way: the strips ahead of them.
+      kv.runAxis = std::abs(view.depthStep.x) > std::abs(view.depthStep.y) ? 0 : 1;
+      kv.runSign = view.depthStep[kv.runAxis] < 0.0 ? -1 : 1;
+      this->UpdateRunAhead(*volume, kv.runAxis, kv.runSign);
+      kv.runAhead = impl.runAhead.data();
+    }
   }
   std::copy(volume->dims, volume->dims + 3, kv.dims);
   kernel.vol = &kv;
@@ -826,6 +836,24 @@ void vtkSlitLightVolumeMapper::UpdateEmptySpace(slitlight::Prepared& volume)
       static_cast<int>(e), impl.nearRadius.data());
   });
   impl.skipKey = key;
+}
+
+void vtkSlitLightVolumeMapper::UpdateRunAhead(slitlight::Prepared& volume, int axis, int sign)
+{
+  Internals& impl = *this->Impl;
+  const std::array<unsigned long, 5> key = { impl.skipKey[0], impl.skipKey[1], impl.skipKey[2],
+    static_cast<unsigned long>(axis), static_cast<unsigned long>(sign + 1) };
+  if (key == impl.runKey)
+  {
+    return;
+  }
+  const int bx = slitlight::BlockCount(volume.dims[0]), by = slitlight::BlockCount(volume.dims[1]);
+  impl.runAhead.resize(impl.emptyRadius.size());
+  slitlight::ParallelFor(this->NumberOfThreads, 0, volume.dims[2], 4, [&](vtkIdType b, vtkIdType e) {
+    slitlight::RunAhead(impl.emptyRadius.data(), bx, by, axis, sign, static_cast<int>(b),
+      static_cast<int>(e), impl.runAhead.data());
+  });
+  impl.runKey = key;
 }
 
 bool vtkSlitLightVolumeMapper::SetUpRegion(

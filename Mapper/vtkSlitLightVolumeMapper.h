@@ -407,6 +407,8 @@ protected:
   /// The empty-space skipping distances for volume under the current
   /// tables (rebuilt only when either has changed).
   void UpdateEmptySpace(slitlight::Prepared& volume);
+  /// RunAhead for rays along axis (0: x, 1: y) in direction sign, kept while skipKey and they stand.
+  void UpdateRunAhead(slitlight::Prepared& volume, int axis, int sign);
 
   vtkImageData* Image = nullptr;
   vtkRayCastImageDisplayHelper* DisplayHelper = nullptr;
