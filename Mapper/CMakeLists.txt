@@ -20,3 +20,6 @@ vtk_module_add_module(SlitLight::vtkSlitLight
   SOURCES SlitLightGeometry.cxx SlitLightReslice.cxx SlitLightTables.cxx
   PRIVATE_HEADERS ${private_headers})
 vtk_module_link(SlitLight::vtkSlitLight PRIVATE glm::glm)
+# GLM's aligned vec4 in SSE registers where the processor has them (the
+# kernel's per-sample rgb and gradient arithmetic); plain C++ elsewhere.
+vtk_module_definitions(SlitLight::vtkSlitLight PRIVATE GLM_FORCE_INTRINSICS)

@@ -275,33 +275,34 @@ struct SliceLookup
 
   /// The interpolated gradient in index units (trilinear between the
   /// plane's two slices, also for nearest-neighbour densities).
-  SLITLIGHT_INLINE glm::vec3 Gradient(const Cell& c) const
+  SLITLIGHT_INLINE vec4a Gradient(const Cell& c) const
   {
-    const glm::vec3 a = this->Bilinear3(g0, c);
-    return S == Sampling::OnSlice ? a : glm::mix(a, this->Bilinear3(g1, c), f);
+    const vec4a a = this->Bilinear3(g0, c);
+    return S == Sampling::OnSlice ? a : Lerp4(a, this->Bilinear3(g1, c), f);
   }
 
   /// One slice's gradient at c (named functions, not lambdas: GCC left a
   /// lambda here out of line). Each corner is read as four floats, its xyz
   /// and the next voxel's x (the gradient array has a float of padding), so
   /// the three components interpolate together.
-  SLITLIGHT_INLINE glm::vec3 Bilinear3(const float* g, const Cell& c) const
+  /// (The fourth lane holds a neighbour's x: ignore it.)
+  SLITLIGHT_INLINE vec4a Bilinear3(const float* g, const Cell& c) const
   {
     const float* p = g + 3 * c.at;
     const int i3 = 3 * di, j3 = 3 * dj;
-    const glm::vec4 a = Lerp4(Load4(p), Load4(p + i3), c.fx);
-    const glm::vec4 b = Lerp4(Load4(p + j3), Load4(p + j3 + i3), c.fx);
-    return glm::vec3(Lerp4(a, b, c.fy));
+    const vec4a a = Lerp4(Load4(p), Load4(p + i3), c.fx);
+    const vec4a b = Lerp4(Load4(p + j3), Load4(p + j3 + i3), c.fx);
+    return Lerp4(a, b, c.fy);
   }
 
-  static SLITLIGHT_INLINE glm::vec4 Load4(const float* p)
+  static SLITLIGHT_INLINE vec4a Load4(const float* p)
   {
-    glm::vec4 v;
+    vec4a v;
     std::memcpy(&v, p, sizeof v);
     return v;
   }
 
-  static SLITLIGHT_INLINE glm::vec4 Lerp4(const glm::vec4& a, const glm::vec4& b, float f)
+  static SLITLIGHT_INLINE vec4a Lerp4(const vec4a& a, const vec4a& b, float f)
   {
     return a + (b - a) * f;
   }
@@ -312,7 +313,7 @@ struct SliceLookup
 template <Shading H, bool Positional>
 struct Shader
 {
-  glm::mat3 toView{ 1.0f };  // index gradient -> (u, t, up)
+  vec4a toView[3];            // index gradient -> (u, t, up): the matrix's columns
   glm::vec3 lightDir{ 0.0f }; // directional: unit vector to the light
   glm::vec2 lightPos{ 0.0f }; // positional: (u, t) of the slit
   float power = 1.0f;
@@ -332,9 +333,10 @@ struct Shader
 
   /// The Phong weights of a sample with index gradient g at (u, t):
   /// max(N.L, 0) for the diffuse term and (R.V)^power for the specular one.
-  SLITLIGHT_INLINE glm::vec2 Phong(const glm::vec3& g, float u, float t) const
+  SLITLIGHT_INLINE glm::vec2 Phong(const vec4a& g, float u, float t) const
   {
-    glm::vec3 n = toView * g;
+    const vec4a v = toView[0] * g.x + toView[1] * g.y + toView[2] * g.z;
+    glm::vec3 n(v.x, v.y, v.z);
     const float len2 = glm::dot(n, n);
     if (!(len2 > 1e-24f))
     {
@@ -374,7 +376,11 @@ void Renderer::Composite(const detail::Plane& plane, const CompositePlane& cp, S
   detail::Shader<H, Positional> shader;
   if (H != Shading::Off)
   {
-    shader.toView = glm::mat3(view.gradientToView);
+    const glm::mat3 toView(view.gradientToView);
+    for (int c = 0; c < 3; ++c)
+    {
+      shader.toView[c] = vec4a(toView[c], 0.0f);
+    }
     shader.lightDir = glm::vec3(-static_cast<float>(light.direction.x), -static_cast<float>(light.direction.y), 0.0f);
     shader.lightPos = glm::vec2(light.position);
     shader.power = refl.power;
@@ -415,7 +421,7 @@ void Renderer::Composite(const detail::Plane& plane, const CompositePlane& cp, S
       return -1; // empty space: nothing absorbed, scattered or reflected
     }
     const SampleLight& sl = sampleLight[idx];
-    glm::vec4 lit = sl.scatter;
+    vec4a lit = sl.scatter;
     if (H != Shading::Off && incident > 0.0f)
     {
       const glm::vec2 w = shader.Phong(look.Gradient(c), u, t);
@@ -425,7 +431,7 @@ void Renderer::Composite(const detail::Plane& plane, const CompositePlane& cp, S
         lit += w.y * sl.specular;
       }
     }
-    const glm::vec4 e = incident * lit + sl.ambient;
+    const vec4a e = incident * lit + sl.ambient;
     ray.r += ray.T * e.x;
     ray.g += ray.T * e.y;
     ray.b += ray.T * e.z;

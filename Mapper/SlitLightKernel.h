@@ -17,6 +17,9 @@
 #include "SlitLightVolumePrep.h"
 
 #include <glm/glm.hpp>
+#if GLM_CONFIG_ALIGNED_GENTYPES == GLM_ENABLE
+#include <glm/gtc/type_aligned.hpp>
+#endif
 
 #include <algorithm>
 #include <cmath>
@@ -42,6 +45,14 @@
 
 namespace slitlight
 {
+
+/// Four floats that GLM keeps in one SIMD register where it can (rgb and
+/// gradients with a spare lane): the per-sample arithmetic of the kernel.
+#if GLM_CONFIG_ALIGNED_GENTYPES == GLM_ENABLE
+using vec4a = glm::aligned_vec4;
+#else
+using vec4a = glm::vec4;
+#endif
 
 constexpr double VTK_SLIT_INF = std::numeric_limits<double>::infinity();
 
@@ -346,10 +357,10 @@ struct CompositePlane
 /// and self-shadowing (Tables::litWeight) folded in (rgb in x, y, z).
 struct SampleLight
 {
-  glm::vec4 scatter{ 0.0f };  // f_s
-  glm::vec4 diffuse{ 0.0f };  // times max(N.L, 0)
-  glm::vec4 specular{ 0.0f }; // times (R.V)^power
-  glm::vec4 ambient{ 0.0f };  // unshadowed, not times the incident light
+  vec4a scatter{ 0.0f };  // f_s
+  vec4a diffuse{ 0.0f };  // times max(N.L, 0)
+  vec4a specular{ 0.0f }; // times (R.V)^power
+  vec4a ambient{ 0.0f };  // unshadowed, not times the incident light
 };
 
 struct FrameTables
@@ -648,12 +659,12 @@ public:
       }
     }
     lookup.sampleLight.resize(tab->size);
-    const glm::vec4 color(light.color, 0.0f), ambient(light.ambient, 0.0f);
+    const vec4a color(light.color, 0.0f), ambient(light.ambient, 0.0f);
     for (int i = 0; i < tab->size; ++i)
     {
-      const glm::vec4 sc(tab->scattering[3 * i], tab->scattering[3 * i + 1], tab->scattering[3 * i + 2], 0.0f);
-      const glm::vec4 rf(tab->reflectance[3 * i], tab->reflectance[3 * i + 1], tab->reflectance[3 * i + 2], 0.0f);
-      const glm::vec4 lit = tab->litWeight[i] * color;
+      const vec4a sc(tab->scattering[3 * i], tab->scattering[3 * i + 1], tab->scattering[3 * i + 2], 0.0f);
+      const vec4a rf(tab->reflectance[3 * i], tab->reflectance[3 * i + 1], tab->reflectance[3 * i + 2], 0.0f);
+      const vec4a lit = tab->litWeight[i] * color;
       SampleLight& l = lookup.sampleLight[i];
       l.scatter = lit * sc;
       l.diffuse = refl.diffuse * lit * rf;
