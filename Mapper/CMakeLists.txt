@@ -13,13 +13,14 @@ set(private_headers
   SlitLightGeometry.h
   SlitLightTables.h
   SlitLightPrepared.h
-  SlitLightReslice.h)
+  SlitLightReslice.h
+  SlitLightSimd.h)
 
 vtk_module_add_module(SlitLight::vtkSlitLight
   CLASSES ${classes}
   SOURCES SlitLightGeometry.cxx SlitLightReslice.cxx SlitLightTables.cxx
   PRIVATE_HEADERS ${private_headers})
 vtk_module_link(SlitLight::vtkSlitLight PRIVATE glm::glm)
-# GLM's aligned vec4 in SSE registers where the processor has them (the
-# kernel's per-sample rgb and gradient arithmetic); plain C++ elsewhere.
+# GLM's aligned vec4 in SSE registers where the processor has them
+# (SlitLightSimd.h); plain C++ elsewhere.
 vtk_module_definitions(SlitLight::vtkSlitLight PRIVATE GLM_FORCE_INTRINSICS)

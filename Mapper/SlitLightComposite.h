@@ -294,18 +294,6 @@ struct SliceLookup
     const vec4a b = Lerp4(Load4(p + j3), Load4(p + j3 + i3), c.fx);
     return Lerp4(a, b, c.fy);
   }
-
-  static SLITLIGHT_INLINE vec4a Load4(const float* p)
-  {
-    vec4a v;
-    std::memcpy(&v, p, sizeof v);
-    return v;
-  }
-
-  static SLITLIGHT_INLINE vec4a Lerp4(const vec4a& a, const vec4a& b, float f)
-  {
-    return a + (b - a) * f;
-  }
 };
 
 /// The reflection of the slit light in a parallel view (equations 4-7),

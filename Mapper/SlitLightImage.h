@@ -2,6 +2,8 @@
 #ifndef SlitLightImage_h
 #define SlitLightImage_h
 
+#include "SlitLightSimd.h"
+
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
@@ -91,13 +93,14 @@ inline void Resample(const float* coarse, const ImageGrid& g, const ResampleColu
     for (int i = 0; i < w; ++i)
     {
       const float fx = cols.fx[i];
-      const float *a = top + 4 * cols.x0[i], *b = top + 4 * cols.x1[i];
-      const float *c = bottom + 4 * cols.x0[i], *d = bottom + 4 * cols.x1[i];
+      const int x0 = 4 * cols.x0[i], x1 = 4 * cols.x1[i];
+      const vec4a t = Lerp4(Load4(top + x0), Load4(top + x1), fx);
+      const vec4a u = Lerp4(Load4(bottom + x0), Load4(bottom + x1), fx);
+      const vec4a v = Lerp4(t, u, fy);
       float* o = row + 4 * static_cast<size_t>(i);
       for (int k = 0; k < 4; ++k)
       {
-        const float t = a[k] + (b[k] - a[k]) * fx, u = c[k] + (d[k] - c[k]) * fx;
-        o[k] = Finite(t + (u - t) * fy);
+        o[k] = Finite(v[k]);
       }
     }
   }

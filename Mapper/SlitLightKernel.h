@@ -16,10 +16,9 @@
 #include "SlitLightRegion.h"
 #include "SlitLightVolumePrep.h"
 
+#include "SlitLightSimd.h"
+
 #include <glm/glm.hpp>
-#if GLM_CONFIG_ALIGNED_GENTYPES == GLM_ENABLE
-#include <glm/gtc/type_aligned.hpp>
-#endif
 
 #include <algorithm>
 #include <cmath>
@@ -45,14 +44,6 @@
 
 namespace slitlight
 {
-
-/// Four floats that GLM keeps in one SIMD register where it can (rgb and
-/// gradients with a spare lane): the per-sample arithmetic of the kernel.
-#if GLM_CONFIG_ALIGNED_GENTYPES == GLM_ENABLE
-using vec4a = glm::aligned_vec4;
-#else
-using vec4a = glm::vec4;
-#endif
 
 constexpr double VTK_SLIT_INF = std::numeric_limits<double>::infinity();
 
@@ -719,27 +710,48 @@ private:
     return this->PlaneAt(view.origin.z + j * view.rowStep.z, plane);
   }
 
+  /// What ColumnRange needs of the volume's box and the view, worked out
+  /// once per row (reciprocals: no division per column).
+  struct ColumnBox
+  {
+    int axes = 2;
+    double lo[3], hi[3], perDir[3]; // perDir 0: the rays run parallel to the faces
+    double perDt = 1.0;
+  };
+
+  ColumnBox BoxForColumns() const
+  {
+    ColumnBox box;
+    box.axes = view.tilted ? 3 : 2;
+    for (int a = 0; a < 3; ++a)
+    {
+      box.lo[a] = -detail::LoneHalf(vol->dims[a]);
+      box.hi[a] = vol->dims[a] - 1 - box.lo[a];
+      const double dir = view.depthStep[a];
+      box.perDir[a] = std::abs(dir) < 1e-300 ? 0.0 : 1.0 / dir;
+    }
+    box.perDt = 1.0 / view.dt;
+    return box;
+  }
+
   /// Depth samples [first, last] of column i that lie inside the plane's
   /// rectangle (a slab test), or first > last.
-  void ColumnRange(const glm::dvec3& base, int i, int nT, int& first, int& last) const
+  void ColumnRange(const glm::dvec3& base, int i, int nT, const ColumnBox& box, int& first, int& last) const
   {
     const glm::dvec3 p = base + static_cast<double>(i) * view.colStep;
     double lo = view.tMin, hi = view.tMax;
-    for (int a = 0; a < (view.tilted ? 3 : 2); ++a)
+    for (int a = 0; a < box.axes; ++a)
     {
-      const double minIdx = -detail::LoneHalf(vol->dims[a]);
-      const double maxIdx = vol->dims[a] - 1 - minIdx;
-      const double dir = view.depthStep[a];
-      if (std::abs(dir) < 1e-300)
+      if (box.perDir[a] == 0.0)
       {
-        if (p[a] < minIdx - 1e-6 || p[a] > maxIdx + 1e-6)
+        if (p[a] < box.lo[a] - 1e-6 || p[a] > box.hi[a] + 1e-6)
         {
           lo = 1.0;
           hi = 0.0;
         }
         continue;
       }
-      double t0 = (minIdx - p[a]) / dir, t1 = (maxIdx - p[a]) / dir;
+      double t0 = (box.lo[a] - p[a]) * box.perDir[a], t1 = (box.hi[a] - p[a]) * box.perDir[a];
       if (t0 > t1)
       {
         std::swap(t0, t1);
@@ -754,8 +766,8 @@ private:
       return;
     }
     // (1e-6 of a step: rounding of world coordinates far from the origin, 2e-9 at 1e7)
-    first = std::max(0, static_cast<int>(std::ceil((lo - view.tMin) / view.dt - 1e-6)));
-    last = std::min(nT - 1, static_cast<int>(std::floor((hi - view.tMin) / view.dt + 1e-6)));
+    first = std::max(0, static_cast<int>(std::ceil((lo - view.tMin) * box.perDt - 1e-6)));
+    last = std::min(nT - 1, static_cast<int>(std::floor((hi - view.tMin) * box.perDt + 1e-6)));
   }
 
   void RenderRow(int j, float* out, Scratch& s) const
@@ -789,9 +801,10 @@ private:
     s.colFirst.resize(w);
     s.colLast.resize(w);
     int iLo = w, iHi = -1;
+    const ColumnBox box = this->BoxForColumns();
     for (int i = 0; i < w; ++i)
     {
-      this->ColumnRange(base, i, nT, s.colFirst[i], s.colLast[i]);
+      this->ColumnRange(base, i, nT, box, s.colFirst[i], s.colLast[i]);
       if (view.stopDepth)
       {
         // Samples at or behind an opaque surface are hidden.
