@@ -95,12 +95,17 @@ struct SliceLookup
         run0 = v.runAhead + k0 * blocks;
         run1 = v.runAhead + (S == Sampling::Between ? k1 : k0) * blocks;
       }
-      // Every ray reads its slice's map at random columns: ask for all of it
-      // now (a miss on it was the costliest load of a plane).
+      // Every ray reads its slice's maps at random columns: ask for all of
+      // them now (a miss on them was the costliest load of a plane).
       for (size_t b = 0; b < blocks; b += 64)
       {
-        SLITLIGHT_PREFETCH(occ0 + b);
-        SLITLIGHT_PREFETCH(occ1 + b);
+        for (const unsigned char* map : { occ0, occ1, run0, run1 })
+        {
+          if (map)
+          {
+            SLITLIGHT_PREFETCH(map + b);
+          }
+        }
       }
     }
     g0 = v.gradient ? v.gradient + 3 * plane.k0 * slice : nullptr;
