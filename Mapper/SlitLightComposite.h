@@ -222,9 +222,28 @@ struct SliceLookup
     return k + 1 + (whole >= 1.0f ? (whole < 1e8f ? static_cast<int>(whole) : 100000000) : 0);
   }
 
+  /// Asks for the voxels the sample two steps on from c will read (the
+  /// rays run across the slice rows: a new row each step, from L3 or memory).
+  SLITLIGHT_INLINE void PrefetchAhead(const Cell& c) const
+  {
+    if (S != Sampling::Free)
+    {
+      const size_t at = c.at + ahead;
+      SLITLIGHT_PREFETCH(d0 + at);
+      SLITLIGHT_PREFETCH(d0 + at + dj);
+      if (g0)
+      {
+        SLITLIGHT_PREFETCH(g0 + 3 * at);
+        SLITLIGHT_PREFETCH(g0 + 3 * (at + dj));
+      }
+    }
+  }
+  std::ptrdiff_t ahead = 0; // two steps in voxels, rounded
+
   /// The view rays' step (index units per sample) for the skips: its reciprocal.
   void SetStep(const glm::vec3& d)
   {
+    ahead = static_cast<std::ptrdiff_t>(std::lround(2.0f * d.y)) * nx + std::lround(2.0f * d.x);
     perStep.x = d.x != 0.0f ? 1.0f / d.x : 0.0f;
     perStep.y = d.y != 0.0f ? 1.0f / d.y : 0.0f;
     perStep.z = d.z != 0.0f ? 1.0f / d.z : 0.0f;
@@ -459,6 +478,7 @@ void Renderer::Composite(const detail::Plane& plane, const CompositePlane& cp, S
           k = S == Sampling::Free ? look.SkipTilted(c, p.z, k) : look.Skip(k, r, c);
           continue;
         }
+        look.PrefetchAhead(c);
         const int idx = sample(ray, p, c, i * du, view.tMin + fk * dt, lightT);
         if (I == Incident::AlongView && idx >= 0)
         {
