@@ -38,9 +38,10 @@ SLITLIGHT_INLINE float FastExp(float x)
 }
 
 /// x clamped to [0, hi], NaN to 0.
-SLITLIGHT_INLINE float ClampTo(float x, float hi)
+template <typename Real>
+SLITLIGHT_INLINE Real ClampTo(Real x, Real hi)
 {
-  const float lo = x > 0.0f ? x : 0.0f;
+  const Real lo = x > Real(0) ? x : Real(0);
   return lo < hi ? lo : hi;
 }
 
@@ -59,6 +60,8 @@ struct SliceLookup
   int nx = 1;
   int di = 0, dj = 0;                       // offsets to the next voxel in x and y (0 for one voxel)
   float xMax = 0.0f, yMax = 0.0f;
+  float lo[3] = { 0.0f }, hi[3] = { 0.0f }; // the volume's extent, to rounding (Inside)
+  double z = 0.0;                           // the plane's index height (region tests)
   const unsigned char *occ0 = nullptr, *occ1 = nullptr; // the slices' EmptyRadius (null: no skipping)
   int bx = 0;
 
@@ -76,6 +79,14 @@ struct SliceLookup
     dj = v.dims[1] > 1 ? v.dims[0] : 0;
     xMax = static_cast<float>(v.dims[0] - 1);
     yMax = static_cast<float>(v.dims[1] - 1);
+    for (int a = 0; a < 3; ++a)
+    {
+      // (1e-4: float rounding at 256; a lone sample is one voxel thick)
+      const float margin = 1e-4f + static_cast<float>(LoneHalf(v.dims[a]));
+      lo[a] = -margin;
+      hi[a] = static_cast<float>(v.dims[a] - 1) + margin;
+    }
+    z = plane.z;
     f = plane.f;
     int k0 = plane.k0, k1 = plane.k1;
     if (S == Sampling::Nearest)
@@ -116,6 +127,14 @@ struct SliceLookup
     }
   }
 
+  /// Whether index point p lies within the volume (in z for a tilted plane only).
+  template <typename Point>
+  SLITLIGHT_INLINE bool Inside(const Point& p) const
+  {
+    return p.x >= lo[0] && p.y >= lo[1] && p.x <= hi[0] && p.y <= hi[1] &&
+      (S != Sampling::Free || (p.z >= lo[2] && p.z <= hi[2]));
+  }
+
   /// Where (x, y) falls: the clamped position, its cell's first voxel and
   /// the weights of the cell's far corners.
   struct Cell
@@ -125,15 +144,18 @@ struct SliceLookup
     size_t at;
   };
 
-  SLITLIGHT_INLINE Cell Locate(float x, float y) const
+  /// (Real: the precision of the position and of the weights' subtraction.)
+  template <typename Real>
+  SLITLIGHT_INLINE Cell Locate(Real x, Real y) const
   {
     Cell c;
-    c.x = ClampTo(x, xMax);
-    c.y = ClampTo(y, yMax);
-    c.i = std::min(static_cast<int>(c.x), std::max(nx - 2, 0));
-    c.j = std::min(static_cast<int>(c.y), std::max(static_cast<int>(yMax) - 1, 0));
-    c.fx = c.x - c.i;
-    c.fy = c.y - c.j;
+    const Real cx = ClampTo(x, Real(xMax)), cy = ClampTo(y, Real(yMax));
+    c.i = std::min(static_cast<int>(cx), std::max(nx - 2, 0));
+    c.j = std::min(static_cast<int>(cy), std::max(static_cast<int>(yMax) - 1, 0));
+    c.x = static_cast<float>(cx);
+    c.y = static_cast<float>(cy);
+    c.fx = static_cast<float>(cx - c.i);
+    c.fy = static_cast<float>(cy - c.j);
     c.at = static_cast<size_t>(c.j) * nx + c.i;
     return c;
   }
@@ -154,13 +176,18 @@ struct SliceLookup
   }
 
   /// The samples from c to the ray's exit from the square of blocks within
-  /// reach of c's (by the clamped position, which moves no faster).
+  /// reach of c's (by the clamped position, which moves no faster); per:
+  /// the reciprocal of the ray's step, perStep for the view rays.
   SLITLIGHT_INLINE float SquareExit(const Cell& c, int reach) const
+  {
+    return this->SquareExit(c, reach, perStep);
+  }
+  SLITLIGHT_INLINE float SquareExit(const Cell& c, int reach, const glm::vec3& per) const
   {
     const float size = static_cast<float>(1 << BlockShift);
     const int a = c.i >> BlockShift, b = c.j >> BlockShift;
-    return std::min(Exit(c.x, perStep.x, (a - reach) * size, (a + reach + 1) * size),
-      Exit(c.y, perStep.y, (b - reach) * size, (b + reach + 1) * size));
+    return std::min(Exit(c.x, per.x, (a - reach) * size, (a + reach + 1) * size),
+      Exit(c.y, per.y, (b - reach) * size, (b + reach + 1) * size));
   }
 
   /// The ray's exit from [lo, hi) along one axis, in samples (per: the
@@ -183,11 +210,11 @@ struct SliceLookup
   }
 
   /// The view rays' step (index units per sample) for the skips: its reciprocal.
-  void SetStep(const glm::vec3& d)
+  void SetStep(const glm::vec3& d) { perStep = PerStep(d); }
+  static SLITLIGHT_INLINE glm::vec3 PerStep(const glm::vec3& d)
   {
-    perStep.x = d.x != 0.0f ? 1.0f / d.x : 0.0f;
-    perStep.y = d.y != 0.0f ? 1.0f / d.y : 0.0f;
-    perStep.z = d.z != 0.0f ? 1.0f / d.z : 0.0f;
+    return glm::vec3(d.x != 0.0f ? 1.0f / d.x : 0.0f, d.y != 0.0f ? 1.0f / d.y : 0.0f,
+      d.z != 0.0f ? 1.0f / d.z : 0.0f);
   }
   glm::vec3 perStep{ 0.0f };
 
@@ -318,15 +345,57 @@ struct Shader
   }
 };
 
+/// One sample of table entry idx lit by `incident` (equations 3-7): the
+/// light it returns towards the viewer is added to the view ray through what
+/// lies in front of it, then the view ray is attenuated (ABSORP_PATH2).
+template <Incident I, Shading H, bool Positional>
+struct Emitter
+{
+  Shader<H, Positional> shader;
+  const float *viewAlpha = nullptr, *scattering = nullptr, *reflectance = nullptr,
+              *litWeight = nullptr;
+  glm::vec3 lightColor{ 0.0f }, ambient{ 0.0f };
+
+  template <typename Acc, typename Look>
+  SLITLIGHT_INLINE void Add(ViewRay<Acc>& ray, int idx, float incident, const Look& look,
+    const typename Look::Cell& c, float u, float t) const
+  {
+    const float* sc = scattering + 3 * idx;
+    const float* rf = reflectance + 3 * idx;
+    const float lit = I == Incident::Unshadowed ? incident : incident * litWeight[idx];
+    glm::vec3 e = lit * lightColor * glm::vec3(sc[0], sc[1], sc[2]) +
+      ambient * glm::vec3(rf[0], rf[1], rf[2]);
+    if (H != Shading::Off && incident > 0.0f)
+    {
+      e += lit * lightColor * shader.Phong(look.Gradient(c), u, t, rf, viewAlpha[idx]);
+    }
+    ray.r += ray.T * e.x;
+    ray.g += ray.T * e.y;
+    ray.b += ray.T * e.z;
+    ray.T *= Acc(1) - viewAlpha[idx];
+  }
+};
+
+/// The view rays' colour and transmittance, columns [iLo, iHi], into s.
+template <typename Acc>
+void StoreViewRays(const std::vector<ViewRay<Acc>>& rays, int iLo, int iHi, Scratch& s)
+{
+  for (int i = iLo; i <= iHi; ++i)
+  {
+    const ViewRay<Acc>& ray = rays[i - iLo];
+    s.color[3 * i] = static_cast<float>(ray.r);
+    s.color[3 * i + 1] = static_cast<float>(ray.g);
+    s.color[3 * i + 2] = static_cast<float>(ray.b);
+    s.viewT[i] = static_cast<float>(ray.T);
+  }
+}
 } // namespace detail
 
-template <Sampling S, Incident I, Shading H, bool Positional, typename Acc>
-void Renderer::Composite(const detail::Plane& plane, const CompositePlane& cp, Scratch& s) const
+template <Incident I, Shading H, bool Positional>
+detail::Emitter<I, H, Positional> Renderer::MakeEmitter() const
 {
-  detail::SliceLookup<S> look;
-  look.SetUp(plane);
-  look.SetStep(glm::vec3(view.depthStep * view.dt));
-  detail::Shader<H, Positional> shader;
+  detail::Emitter<I, H, Positional> em;
+  detail::Shader<H, Positional>& shader = em.shader;
   if (H != Shading::Off)
   {
     shader.toView = glm::mat3(view.gradientToView);
@@ -341,14 +410,86 @@ void Renderer::Composite(const detail::Plane& plane, const CompositePlane& cp, S
       shader.powSize = static_cast<int>(lookup->pow.size());
     }
   }
+  em.viewAlpha = tab->viewAlpha.data();
+  em.scattering = tab->scattering.data();
+  em.reflectance = tab->reflectance.data();
+  em.litWeight = tab->litWeight.data();
+  em.lightColor = light.color;
+  em.ambient = light.ambient;
+  return em;
+}
+
+template <Sampling S, typename Point>
+SLITLIGHT_INLINE int Renderer::SampleIndex(const detail::SliceLookup<S>& look,
+  const typename detail::SliceLookup<S>::Cell& c, const Point& p) const
+{
+  if (vol->region.active && !vol->region.Visible(p.x, p.y, S == Sampling::Free ? p.z : look.z))
+  {
+    return -1;
+  }
+  const int idx = static_cast<int>(look.Density(c) * static_cast<float>(tab->size - 1) + 0.5f);
+  return tab->empty[idx] ? -1 : idx; // empty: nothing absorbed, scattered or reflected
+}
+
+template <Sampling S, typename Real>
+void Renderer::AbsorbLine(RayBundle& rays, detail::SliceLookup<S>& look,
+  const glm::vec<3, Real>& l0, const glm::vec<3, Real>& perB, const glm::vec3& lineStep, double a,
+  double da, float path, int rLo, int rHi) const
+{
   const bool region = vol->region.active;
-  const float* viewAlpha = tab->viewAlpha.data();
-  const float* scattering = tab->scattering.data();
-  const float* reflectance = tab->reflectance.data();
-  const float* litWeight = tab->litWeight.data();
-  const unsigned char* empty = tab->empty.data();
+  const float* extinction = tab->extinction.data();
   const float scale = static_cast<float>(tab->size - 1);
-  const glm::vec3 lightColor = light.color, ambient = light.ambient;
+  const glm::vec3 perBf(perB);
+  for (int r = rLo; r <= rHi; ++r)
+  {
+    if (rays.T[r] <= 0.0f || (rays.emptyUntil[r] - a) * da > 0.0)
+    {
+      continue; // fully absorbed already (stays dark), or in empty space
+    }
+    const Real b = static_cast<Real>(rays.Position(r, a));
+    const glm::vec<3, Real> p = l0 + b * perB;
+    if (!look.Inside(p) || (region && !vol->region.Visible(p.x, p.y, S == Sampling::Free ? p.z : look.z)))
+    {
+      continue; // outside the volume: nothing absorbs
+    }
+    if (S == Sampling::Free)
+    {
+      look.AtZ(static_cast<float>(p.z));
+    }
+    const auto c = look.Locate(p.x, p.y);
+    const int radius = look.occ0 ? look.Radius(c) : 0;
+    if (radius > 0)
+    {
+      if (S != Sampling::Free)
+      {
+        // The lines the ray stays within the square of empty blocks around.
+        const glm::vec3 step = lineStep + static_cast<float>(da * rays.Slope(r)) * perBf;
+        const int lines = look.After(0, look.SquareExit(c, radius - 1, look.PerStep(step))) - 1;
+        rays.emptyUntil[r] = a + (lines + 0.5) * da;
+      }
+      continue;
+    }
+    const int idx = static_cast<int>(look.Density(c) * scale + 0.5f);
+    const float sigma = extinction[idx];
+    if (sigma > 0.0f)
+    {
+      rays.T[r] *= detail::FastExp(-sigma * path * rays.pathPerStep[r]);
+    }
+  }
+}
+
+template <Sampling S, Incident I, Shading H, bool Positional, typename Acc>
+void Renderer::Composite(const detail::Plane& plane, const CompositePlane& cp, Scratch& s) const
+{
+  detail::SliceLookup<S> look;
+  look.SetUp(plane);
+  look.SetStep(glm::vec3(view.depthStep * view.dt));
+  if (I == Incident::Swept) // (the rest is left out at compile time)
+  {
+    this->General<S, H, Positional, Acc>(plane, cp, look, s);
+    return;
+  }
+  const detail::Emitter<I, H, Positional> em = this->MakeEmitter<I, H, Positional>();
   const float term = opt.termination;
   const float du = static_cast<float>(view.du), dt = static_cast<float>(view.dt);
 
@@ -360,33 +501,15 @@ void Renderer::Composite(const detail::Plane& plane, const CompositePlane& cp, S
   std::vector<detail::ViewRay<Acc>>& rays = ViewRays<Acc>(s);
   rays.assign(static_cast<size_t>(cp.iHi - cp.iLo + 1), detail::ViewRay<Acc>());
 
-  // One sample: light returned towards the viewer (equations 3-7) is added
-  // to the view ray through what lies in front of it, then the view ray is
-  // attenuated (ABSORP_PATH2). Returns the density's table index, -1 if empty.
+  // One sample (equations 3-7, ABSORP_PATH2); returns the density's table
+  // index, -1 if nothing is there.
   auto sample = [&](detail::ViewRay<Acc>& ray, const glm::vec3& p, const typename detail::SliceLookup<S>::Cell& c,
                   float u, float t, float incident) {
-    if (region && !vol->region.Visible(p.x, p.y, S == Sampling::Free ? p.z : plane.z))
+    const int idx = this->SampleIndex(look, c, p);
+    if (idx >= 0)
     {
-      return -1;
+      em.Add(ray, idx, incident, look, c, u, t);
     }
-    const int idx = static_cast<int>(look.Density(c) * scale + 0.5f);
-    if (empty[idx])
-    {
-      return -1; // empty space: nothing absorbed, scattered or reflected
-    }
-    const float* sc = scattering + 3 * idx;
-    const float* rf = reflectance + 3 * idx;
-    const float lit = I == Incident::Unshadowed ? incident : incident * litWeight[idx];
-    glm::vec3 e = lit * lightColor * glm::vec3(sc[0], sc[1], sc[2]) +
-      ambient * glm::vec3(rf[0], rf[1], rf[2]);
-    if (H != Shading::Off && incident > 0.0f)
-    {
-      e += lit * lightColor * shader.Phong(look.Gradient(c), u, t, rf, viewAlpha[idx]);
-    }
-    ray.r += ray.T * e.x;
-    ray.g += ray.T * e.y;
-    ray.b += ray.T * e.z;
-    ray.T *= Acc(1) - viewAlpha[idx];
     return idx;
   };
   auto open = [term](Acc T) { return T > Acc(0) && T >= term; };
@@ -432,7 +555,6 @@ void Renderer::Composite(const detail::Plane& plane, const CompositePlane& cp, S
     // then every light ray is absorbed by the line it crosses (equation 2).
     RayBundle& bundle = s.rays;
     this->DepthRays(bundle, +1, cp.iLo, cp.iHi, VTK_SLIT_INF);
-    const float* extinction = tab->extinction.data();
     const float tMin = static_cast<float>(view.tMin);
     const glm::vec3 colPerU(view.colStep / view.du);
     for (int k = 0; k < cp.nT; ++k)
@@ -468,49 +590,81 @@ void Renderer::Composite(const detail::Plane& plane, const CompositePlane& cp, S
       {
         break; // adaptive termination: every column of the plane is opaque
       }
-      for (int r = 0; r < bundle.count; ++r)
-      {
-        if (bundle.T[r] <= 0.0f)
-        {
-          continue;
-        }
-        const float b = static_cast<float>(bundle.Position(r, t));
-        const glm::vec3 p = l0 + b * colPerU;
-        const float x = p.x, y = p.y;
-        if (!(x >= -1e-4f && y >= -1e-4f && x <= look.xMax + 1e-4f && y <= look.yMax + 1e-4f) ||
-          (S == Sampling::Free && !(p.z >= -1e-4f && p.z <= look.zMax + 1e-4f)) ||
-          (region && !vol->region.Visible(x, y, S == Sampling::Free ? p.z : plane.z)))
-        {
-          continue; // outside the volume: nothing absorbs
-        }
-        if (S == Sampling::Free)
-        {
-          look.AtZ(p.z);
-        }
-        const auto c = look.Locate(x, y);
-        if (look.occ0 && look.Radius(c) > 0)
-        {
-          continue; // empty space
-        }
-        const int idx = static_cast<int>(look.Density(c) * scale + 0.5f);
-        const float sigma = extinction[idx];
-        if (sigma > 0.0f)
-        {
-          bundle.T[r] *= detail::FastExp(-sigma * dt * bundle.pathPerStep[r]);
-        }
-      }
+      this->AbsorbLine(bundle, look, l0, colPerU, depthStep, t, dt, dt, 0, bundle.count - 1);
     }
   }
 
-  // ABSORP_PATH2's result: the colour and 1 - transmittance.
+  detail::StoreViewRays(rays, cp.iLo, cp.iHi, s);
+}
+
+/// Any other light (beside, behind or inside the volume): the light reaching
+/// every sample of the plane is found first by sweeps outwards from the slit
+/// (SweepLight), then the view rays are composited front to back. Only the
+/// samples the view rays reach before they are opaque, and that hold
+/// something, are lit and composited. (In double, as the light rays: float
+/// positions moved the samples across table entries.)
+template <Sampling S, Shading H, bool Positional, typename Acc>
+void Renderer::General(const detail::Plane& plane, const CompositePlane& cp,
+  detail::SliceLookup<S>& look, Scratch& s) const
+{
+  const int w = view.width;
+  const float* viewAlpha = tab->viewAlpha.data();
+  const float term = opt.termination;
+  auto open = [term](Acc T) { return T > Acc(0) && T >= term; };
+  // Column i's sample k is at column(i) + (tMin + k dt) depthStep (At).
+  auto column = [&](int i) { return cp.base + (i * view.du / view.du) * view.colStep; };
+  auto depth = [&](int k) { return view.tMin + k * view.dt; };
+  // (entries outside the columns' samples are neither written nor read)
+  s.index.resize(static_cast<size_t>(cp.nT) * w);
+  s.field.resize(s.index.size());
   for (int i = cp.iLo; i <= cp.iHi; ++i)
   {
-    const detail::ViewRay<Acc>& ray = rays[i - cp.iLo];
-    s.color[3 * i] = static_cast<float>(ray.r);
-    s.color[3 * i + 1] = static_cast<float>(ray.g);
-    s.color[3 * i + 2] = static_cast<float>(ray.b);
-    s.viewT[i] = static_cast<float>(ray.T);
+    const glm::dvec3 c0 = column(i);
+    int k = s.colFirst[i];
+    // The view transmittance alone says where the column becomes opaque.
+    for (Acc T = 1; k <= s.colLast[i] && open(T);)
+    {
+      const glm::dvec3 p = c0 + depth(k) * view.depthStep;
+      const auto c = look.Locate(p.x, p.y);
+      const int r = look.occ0 ? look.Radius(c) : 0;
+      // Empty space: the samples up to the skip's end hold nothing.
+      const int next = r == 0 ? k + 1 : std::min(s.colLast[i] + 1, look.Skip(k, r, c));
+      const int idx = r == 0 ? this->SampleIndex(look, c, p) : -1;
+      if (idx >= 0)
+      {
+        T *= Acc(1) - viewAlpha[idx];
+      }
+      for (; k < next; ++k)
+      {
+        s.index[static_cast<size_t>(k) * w + i] = idx;
+      }
+    }
+    s.colLast[i] = k - 1;
   }
+  this->SweepLight(look, cp.base, cp.nT, cp.iLo, cp.iHi, s, true);
+
+  const detail::Emitter<Incident::Swept, H, Positional> em =
+    this->MakeEmitter<Incident::Swept, H, Positional>();
+  std::vector<detail::ViewRay<Acc>>& rays = ViewRays<Acc>(s);
+  rays.assign(static_cast<size_t>(cp.iHi - cp.iLo + 1), detail::ViewRay<Acc>());
+  for (int i = cp.iLo; i <= cp.iHi; ++i)
+  {
+    detail::ViewRay<Acc>& ray = rays[i - cp.iLo];
+    const glm::dvec3 c0 = column(i);
+    for (int k = s.colFirst[i]; k <= s.colLast[i]; ++k)
+    {
+      const size_t at = static_cast<size_t>(k) * w + i;
+      const int idx = s.index[at];
+      if (idx >= 0)
+      {
+        const double t = depth(k);
+        const glm::dvec3 p = c0 + t * view.depthStep;
+        em.Add(ray, idx, s.field[at], look, look.Locate(p.x, p.y), static_cast<float>(i * view.du),
+          static_cast<float>(t));
+      }
+    }
+  }
+  detail::StoreViewRays(rays, cp.iLo, cp.iHi, s);
 }
 
 /// Picks the specialisation of Composite for this scene's terms.
@@ -560,9 +714,13 @@ void Renderer::CompositeLit(const detail::Plane& plane, const CompositePlane& cp
   {
     this->CompositeShaded<S, Incident::AlongView>(plane, cp, s);
   }
-  else
+  else if (this->SinglePass(cp.iLo, cp.iHi))
   {
     this->CompositeShaded<S, Incident::Rays>(plane, cp, s);
+  }
+  else
+  {
+    this->CompositeShaded<S, Incident::Swept>(plane, cp, s);
   }
 }
 

@@ -272,12 +272,14 @@ enum class Sampling
 
 /// Where the incident light comes from: no shadows (the slit's full
 /// intensity everywhere), a light along the view (each column's light ray
-/// is its view ray), or a bundle of light rays crossing the plane.
+/// is its view ray), a bundle of light rays crossing the plane with the
+/// view rays, or (any other light) swept over the plane from the slit first.
 enum class Incident
 {
   Unshadowed,
   AlongView,
-  Rays
+  Rays,
+  Swept
 };
 
 /// Reflection terms: none, diffuse only, diffuse and specular.
@@ -306,6 +308,11 @@ struct FrameTables
 
 namespace detail
 {
+template <Sampling S>
+struct SliceLookup; // SlitLightComposite.h
+template <Incident I, Shading H, bool Positional>
+struct Emitter;
+
 /// A view ray's colour and transmittance (ABSORP_PATH2), in Acc precision.
 template <typename Acc>
 struct ViewRay
@@ -320,7 +327,7 @@ struct Scratch
   RayBundle rays;                         // ABSORP_PATH1: the light rays
   std::vector<float> viewT;               // ABSORP_PATH2: transmittance to the viewer
   std::vector<float> color;               // rgb accumulated per column
-  std::vector<float> density;             // general case: the plane's samples (-1: outside)
+  std::vector<int> index;                 // general case: the samples' table entries (-1: nothing there)
   std::vector<float> field;               // general case: light reaching each sample
   std::vector<int> colFirst, colLast;     // depth samples inside the volume, per column
   std::vector<detail::ViewRay<float>> viewRaysFloat;
@@ -527,17 +534,6 @@ inline glm::vec3 Emission(const Sample& smp, float incident, const Light& light,
   return e;
 }
 
-/// The same for a slice plane of a parallel view: the viewer looks along +t.
-template <bool Shade>
-inline glm::vec3 Emission(const Tables& tab, int idx, float incident, const Light& light,
-  const Reflection& refl, const Plane& plane, const View& view, double x, double y, double u,
-  double t)
-{
-  auto gradient = [&]() { return glm::vec3(view.gradientToView * glm::dvec3(plane.Gradient(x, y))); };
-  return Emission<Shade>(
-    FromTables(tab, idx), incident, light, refl, gradient, glm::vec3(0.0f, -1.0f, 0.0f), u, t);
-}
-
 /// A view ray goes on while light still reaches the viewer through it and
 /// its transmittance has not fallen below the termination threshold.
 inline bool Open(float transmittance, float threshold)
@@ -736,21 +732,12 @@ private:
       this->Project(plane, base, iLo, iHi, out, s);
       return;
     }
-    const bool single = this->SinglePass(iLo, iHi);
-    if (single)
-    {
-      CompositePlane cp;
-      cp.base = base;
-      cp.nT = nT;
-      cp.iLo = iLo;
-      cp.iHi = iHi;
-      this->FrontToBack(plane, cp, s);
-    }
-    else
-    {
-      opt.shade ? this->General<true>(plane, base, nT, iLo, iHi, s)
-                : this->General<false>(plane, base, nT, iLo, iHi, s);
-    }
+    CompositePlane cp;
+    cp.base = base;
+    cp.nT = nT;
+    cp.iLo = iLo;
+    cp.iHi = iHi;
+    this->FrontToBack(plane, cp, s);
     this->WriteColumns(out, iLo, iHi, s);
   }
 
@@ -781,22 +768,18 @@ private:
   /// a voxel: the others are left alone. (A slit inside a long, thin volume
   /// has thousands of rays, of which a few cross its columns at each line:
   /// 2 x 2 x 4000 voxels took 12 s a frame.)
-  void Absorb(RayBundle& rays, const detail::Plane& plane, const glm::dvec3& base, double a,
-    double step, bool alongDepth) const
+  template <typename Look>
+  void Absorb(RayBundle& rays, Look& look, const glm::dvec3& base, double a, double step,
+    double next, bool alongDepth) const
   {
     const double margin = view.du + view.dt;
     int rLo, rHi;
     rays.Band(a, rays.bandLo - margin, rays.bandHi + margin, rLo, rHi);
-    for (int r = rLo; r <= rHi; ++r)
-    {
-      if (rays.T[r] <= 0.0f)
-      {
-        continue; // fully absorbed already: stays dark
-      }
-      const double b = rays.Position(r, a);
-      const glm::dvec3 p = alongDepth ? this->At(base, b, a) : this->At(base, a, b);
-      this->AbsorbRay(rays, r, plane.free ? this->DensityAt(p) : plane.Density(p.x, p.y), step);
-    }
+    // The line's points in index coordinates: l0 + b perB (At); perA: along a.
+    const glm::dvec3 perA = alongDepth ? view.depthStep : view.colStep / view.du;
+    const glm::dvec3 perB = alongDepth ? view.colStep / view.du : view.depthStep;
+    this->AbsorbLine(rays, look, base + a * perA, perB, glm::vec3((next - a) * perA), a, next - a,
+      static_cast<float>(step), rLo, rHi);
   }
 
   /// Before the first line aFirst of a sweep from the slit aL, the rays
@@ -804,15 +787,34 @@ private:
   /// the line before, at aFirst - dir step (here on the far side of the
   /// slit, within a step of it). Without it the image jumped by a step's
   /// absorption as the slit crossed a line of samples.
-  void AbsorbFromSlit(RayBundle& rays, const detail::Plane& plane, const glm::dvec3& base,
-    double aL, double aFirst, double step, int dir, bool alongDepth) const
+  template <typename Look>
+  void AbsorbFromSlit(RayBundle& rays, Look& look, const glm::dvec3& base, double aL,
+    double aFirst, double step, int dir, bool alongDepth) const
   {
     const double partial = dir * (aFirst - aL);
     if (partial > 0.0 && partial <= step * (1.0 + 1e-9))
     {
-      this->Absorb(rays, plane, base, aFirst - dir * step, partial, alongDepth);
+      this->Absorb(rays, look, base, aFirst - dir * step, partial, aFirst, alongDepth);
     }
   }
+
+  /// Equation 2 along the line l0 + b perB (index coordinates) at a: each
+  /// ray r in [rLo, rHi] is absorbed over `path` x its path per step. The
+  /// next line is at a + da, lineStep further: a ray in empty space is left
+  /// alone for the lines it stays there (RayBundle::emptyUntil).
+  template <Sampling S, typename Real>
+  void AbsorbLine(RayBundle& rays, detail::SliceLookup<S>& look, const glm::vec<3, Real>& l0,
+    const glm::vec<3, Real>& perB, const glm::vec3& lineStep, double a, double da, float path,
+    int rLo, int rHi) const;
+
+  /// The table entry of the density at cell c (point p), or -1 where
+  /// nothing absorbs or returns light (empty, or cut away).
+  template <Sampling S, typename Point>
+  int SampleIndex(const detail::SliceLookup<S>& look,
+    const typename detail::SliceLookup<S>::Cell& c, const Point& p) const;
+
+  template <Incident I, Shading H, bool Positional>
+  detail::Emitter<I, H, Positional> MakeEmitter() const;
 
   /// Equation 2 for light ray r crossing density d (d < 0: outside).
   void AbsorbRay(RayBundle& rays, int r, float d, double step) const
@@ -887,62 +889,20 @@ private:
     return !light.positional && std::abs(light.direction.x) <= 1e-9 * light.direction.y;
   }
 
-  /// Light in any other place (beside, behind or inside the volume): the
-  /// light reaching every sample of the plane is found first by sweeps
-  /// outwards from the slit, then the view rays are composited front to back.
-  template <bool Shade>
-  void General(const detail::Plane& plane, const glm::dvec3& base, int nT, int iLo, int iHi,
-    Scratch& s) const
-  {
-    const int w = view.width;
-    const size_t n = static_cast<size_t>(nT) * w;
-    s.density.assign(n, -1.0f);
-    s.field.assign(n, 1.0f);
-    for (int i = iLo; i <= iHi; ++i)
-    {
-      for (int k = s.colFirst[i]; k <= s.colLast[i]; ++k)
-      {
-        const glm::dvec3 p = this->At(base, i * view.du, view.tMin + k * view.dt);
-        s.density[static_cast<size_t>(k) * w + i] = plane.Density(p.x, p.y);
-      }
-    }
-    this->SweepLight(plane, base, nT, iLo, iHi, s);
+  template <Sampling S, Shading H, bool Positional, typename Acc>
+  void General(const detail::Plane& plane, const CompositePlane& cp, detail::SliceLookup<S>& look,
+    Scratch& s) const;
 
-    const float term = opt.termination;
-    for (int i = iLo; i <= iHi; ++i)
-    {
-      for (int k = s.colFirst[i]; k <= s.colLast[i] && detail::Open(s.viewT[i], term); ++k)
-      {
-        const size_t at = static_cast<size_t>(k) * w + i;
-        const float d = s.density[at];
-        if (d < 0.0f)
-        {
-          continue;
-        }
-        const int idx = tab->Index(d);
-        if (tab->empty[idx])
-        {
-          continue;
-        }
-        const double t = view.tMin + k * view.dt;
-        const glm::dvec3 p = this->At(base, i * view.du, t);
-        const glm::vec3 e = detail::Emission<Shade>(
-          *tab, idx, s.field[at], light, refl, plane, view, p.x, p.y, i * view.du, t);
-        s.color[3 * i] += s.viewT[i] * e.x;
-        s.color[3 * i + 1] += s.viewT[i] * e.y;
-        s.color[3 * i + 2] += s.viewT[i] * e.z;
-        s.viewT[i] *= 1.0f - tab->viewAlpha[idx];
-      }
-    }
-  }
-
-  /// Fills s.field with the light reaching every sample. The two diagonals
+  /// Fills s.field with the light reaching every sample (sparse: only
+  /// samples [colFirst, colLast] of each column that s.index says hold
+  /// something). The two diagonals
   /// through the slit cut the plane into four wedges; in each, the light
   /// rays run within 45 degrees of one grid axis and are followed line by
   /// line along it, away from the slit. A directional light has one wedge:
   /// the whole plane, swept along the axis nearer its direction.
-  void SweepLight(const detail::Plane& plane, const glm::dvec3& base, int nT, int iLo, int iHi,
-    Scratch& s) const
+  template <typename Look>
+  void SweepLight(Look& look, const glm::dvec3& base, int nT, int iLo, int iHi, Scratch& s,
+    bool sparse = false) const
   {
     if (!opt.shadows)
     {
@@ -955,6 +915,10 @@ private:
     // Which wedge a sample belongs to: depth-wise when |du| <= |dt| from the slit.
     auto depthWise = [&](int i, int k) {
       return std::abs(i * du - uL) <= std::abs(view.tMin + k * dt - tL);
+    };
+    auto needed = [&](int i, int k) {
+      return !sparse ||
+        (k >= s.colFirst[i] && k <= s.colLast[i] && s.index[static_cast<size_t>(k) * w + i] >= 0);
     };
     RayBundle& rays = s.rays;
 
@@ -970,19 +934,19 @@ private:
           // The first depth row beyond the slit, in the sweep's direction.
           kFirst = dir > 0 ? std::max(0, static_cast<int>(std::floor((tL - view.tMin) / dt)) + 1)
                            : std::min(nT - 1, static_cast<int>(std::ceil((tL - view.tMin) / dt)) - 1);
-          this->AbsorbFromSlit(rays, plane, base, tL, view.tMin + kFirst * dt, dt, dir, true);
+          this->AbsorbFromSlit(rays, look, base, tL, view.tMin + kFirst * dt, dt, dir, true);
         }
         for (int k = kFirst; k >= 0 && k < nT; k += dir)
         {
           const double t = view.tMin + k * dt;
           for (int i = iLo; i <= iHi; ++i)
           {
-            if (!pos || depthWise(i, k))
+            if (needed(i, k) && (!pos || depthWise(i, k)))
             {
               s.field[static_cast<size_t>(k) * w + i] = rays.Light(t, i * du);
             }
           }
-          this->Absorb(rays, plane, base, t, dt, true);
+          this->Absorb(rays, look, base, t, dt, t + dir * dt, true);
         }
       }
       // Along the columns: the lines are the columns i.
@@ -1030,19 +994,19 @@ private:
                                : (dir > 0 ? iLo : iHi);
         if (pos)
         {
-          this->AbsorbFromSlit(rays, plane, base, uL, iFirst * du, du, dir, false);
+          this->AbsorbFromSlit(rays, look, base, uL, iFirst * du, du, dir, false);
         }
         for (int i = iFirst; i >= iLo && i <= iHi; i += dir)
         {
           const double u = i * du;
-          for (int k = 0; k < nT; ++k)
+          for (int k = sparse ? s.colFirst[i] : 0; k <= (sparse ? s.colLast[i] : nT - 1); ++k)
           {
-            if (!pos || !depthWise(i, k))
+            if (needed(i, k) && (!pos || !depthWise(i, k)))
             {
               s.field[static_cast<size_t>(k) * w + i] = rays.Light(u, view.tMin + k * dt);
             }
           }
-          this->Absorb(rays, plane, base, u, du, false);
+          this->Absorb(rays, look, base, u, du, u + dir * du, false);
         }
       }
     }

@@ -220,8 +220,10 @@ void Renderer::FanRow(const Fan& fan, float* out, Scratch& s) const
     detail::Plane tilted;
     tilted.vol = vol;
     tilted.free = true;
+    detail::SliceLookup<Sampling::Free> look;
+    look.SetUp(tilted);
     s.field.assign(static_cast<size_t>(nT) * nU, 1.0f);
-    grid.SweepLight(tilted, eye + uLo * rIdx, nT, 0, nU - 1, s);
+    grid.SweepLight(look, eye + uLo * rIdx, nT, 0, nU - 1, s);
   }
   auto lightAt = [&](int k, double u, double t) {
     if (!opt.shadows)

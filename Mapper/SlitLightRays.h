@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <vector>
 
 namespace slitlight
@@ -29,6 +30,9 @@ struct RayBundle
   double bandLo = 0.0, bandHi = 0.0; // the b the plane's samples span (set by the sweep)
   std::vector<float> T;           // ABSORP_PATH1[r]
   std::vector<float> pathPerStep; // sqrt(1 + slope^2): ray r's path per unit step along a
+  // Ray r is in empty space on the lines between the current one and
+  // emptyUntil[r] (NaN: not known to be), so a sweep leaves it alone there.
+  std::vector<double> emptyUntil;
 
   double Slope(int r) const { return diverging ? first + r * spacing : slope; }
   float PathPerStep(int r) const { return pathPerStep[r]; }
@@ -149,6 +153,7 @@ struct RayBundle
     count = n;
     T.assign(count, 1.0f);
     pathPerStep.assign(count, 1.0f);
+    emptyUntil.assign(count, std::numeric_limits<double>::quiet_NaN());
   }
 
 private:
@@ -168,6 +173,7 @@ private:
   void Reset()
   {
     T.assign(count, 1.0f);
+    emptyUntil.assign(count, std::numeric_limits<double>::quiet_NaN());
     pathPerStep.resize(count);
     for (int r = 0; r < count; ++r)
     {
