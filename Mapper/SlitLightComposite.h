@@ -135,6 +135,69 @@ struct SliceLookup
       (S != Sampling::Free || (p.z >= lo[2] && p.z <= hi[2]));
   }
 
+  /// Narrows [bLo, bHi] on the line l0 + b perB (index coordinates) to the
+  /// part inside the volume that may cross an occupied block: the light
+  /// rays beyond it absorb nothing. False: no such part. (A tilted plane's
+  /// line is only clipped.)
+  template <typename Real>
+  bool OccupiedSpan(const glm::vec<3, Real>& l0, const glm::vec<3, Real>& perB, Real& bLo,
+    Real& bHi) const
+  {
+    for (int a = 0; a < (S == Sampling::Free ? 3 : 2); ++a)
+    {
+      if (perB[a] == Real(0))
+      {
+        if (!(l0[a] >= lo[a] && l0[a] <= hi[a]))
+        {
+          return false;
+        }
+        continue;
+      }
+      const Real b0 = (lo[a] - l0[a]) / perB[a], b1 = (hi[a] - l0[a]) / perB[a];
+      bLo = std::max(bLo, std::min(b0, b1));
+      bHi = std::min(bHi, std::max(b0, b1));
+    }
+    if (S == Sampling::Free || !occ0 || !(bLo <= bHi))
+    {
+      return bLo <= bHi;
+    }
+    const glm::vec3 per = PerStep(glm::vec3(perB));
+    // (a tenth of a voxel: the rounding of the exits below, and a ray per
+    // side more from Band)
+    const Real margin = Real(0.1) / std::max(std::abs(perB.x), std::abs(perB.y));
+    const Real first = this->FirstOccupied(l0, perB, bLo, bHi, per, margin);
+    if (first > bHi)
+    {
+      return false;
+    }
+    bHi = std::min(bHi, this->FirstOccupied(l0, perB, bHi, first, -per, -margin) + margin);
+    bLo = std::max(bLo, first - margin);
+    return true;
+  }
+
+  /// The first b from `from` towards `to` where the line may be in an
+  /// occupied block (beyond `to`: none), stepping from square of empty
+  /// blocks to square; per: the reciprocal of perB (negated backwards),
+  /// nudge: a step across a square's edge.
+  template <typename Real>
+  Real FirstOccupied(const glm::vec<3, Real>& l0, const glm::vec<3, Real>& perB, Real from, Real to,
+    const glm::vec3& per, Real nudge) const
+  {
+    Real b = from;
+    while ((to - b) * nudge >= Real(0))
+    {
+      const glm::vec<3, Real> p = l0 + b * perB;
+      const Cell c = this->Locate(p.x, p.y);
+      const int r = this->Radius(c);
+      if (r == 0)
+      {
+        return b;
+      }
+      b += static_cast<Real>(this->SquareExit(c, r - 1, per)) * (nudge > 0 ? 1 : -1) + Real(1e-3) * nudge;
+    }
+    return b;
+  }
+
   /// Where (x, y) falls: the clamped position, its cell's first voxel and
   /// the weights of the cell's far corners.
   struct Cell
@@ -149,11 +212,11 @@ struct SliceLookup
   SLITLIGHT_INLINE Cell Locate(Real x, Real y) const
   {
     Cell c;
-    const Real cx = ClampTo(x, Real(xMax)), cy = ClampTo(y, Real(yMax));
-    c.i = std::min(static_cast<int>(cx), std::max(nx - 2, 0));
-    c.j = std::min(static_cast<int>(cy), std::max(static_cast<int>(yMax) - 1, 0));
+    const Real cx = ClampTo(x, static_cast<Real>(xMax)), cy = ClampTo(y, static_cast<Real>(yMax));
     c.x = static_cast<float>(cx);
     c.y = static_cast<float>(cy);
+    c.i = std::min(static_cast<int>(cx), std::max(nx - 2, 0));
+    c.j = std::min(static_cast<int>(cy), std::max(static_cast<int>(yMax) - 1, 0));
     c.fx = static_cast<float>(cx - c.i);
     c.fy = static_cast<float>(cy - c.j);
     c.at = static_cast<size_t>(c.j) * nx + c.i;
@@ -345,6 +408,27 @@ struct Shader
   }
 };
 
+/// A sample's table entry, or -1 where nothing absorbs or returns light
+/// (empty, or cut away by cropping or clipping).
+struct Entries
+{
+  const Region* region = nullptr; // null: nothing is cut away
+  const unsigned char* empty = nullptr;
+  float scale = 0.0f; // the tables' size - 1
+
+  template <Sampling S, typename Point>
+  SLITLIGHT_INLINE int Of(
+    const SliceLookup<S>& look, const typename SliceLookup<S>::Cell& c, const Point& p) const
+  {
+    if (region && !region->Visible(p.x, p.y, S == Sampling::Free ? p.z : look.z))
+    {
+      return -1;
+    }
+    const int idx = static_cast<int>(look.Density(c) * scale + 0.5f);
+    return empty[idx] ? -1 : idx;
+  }
+};
+
 /// One sample of table entry idx lit by `incident` (equations 3-7): the
 /// light it returns towards the viewer is added to the view ray through what
 /// lies in front of it, then the view ray is attenuated (ABSORP_PATH2).
@@ -392,7 +476,7 @@ void StoreViewRays(const std::vector<ViewRay<Acc>>& rays, int iLo, int iHi, Scra
 } // namespace detail
 
 template <Incident I, Shading H, bool Positional>
-detail::Emitter<I, H, Positional> Renderer::MakeEmitter() const
+SLITLIGHT_INLINE detail::Emitter<I, H, Positional> Renderer::MakeEmitter() const
 {
   detail::Emitter<I, H, Positional> em;
   detail::Shader<H, Positional>& shader = em.shader;
@@ -419,23 +503,26 @@ detail::Emitter<I, H, Positional> Renderer::MakeEmitter() const
   return em;
 }
 
-template <Sampling S, typename Point>
-SLITLIGHT_INLINE int Renderer::SampleIndex(const detail::SliceLookup<S>& look,
-  const typename detail::SliceLookup<S>::Cell& c, const Point& p) const
+inline detail::Entries Renderer::MakeEntries() const
 {
-  if (vol->region.active && !vol->region.Visible(p.x, p.y, S == Sampling::Free ? p.z : look.z))
-  {
-    return -1;
-  }
-  const int idx = static_cast<int>(look.Density(c) * static_cast<float>(tab->size - 1) + 0.5f);
-  return tab->empty[idx] ? -1 : idx; // empty: nothing absorbed, scattered or reflected
+  detail::Entries e;
+  e.region = vol->region.active ? &vol->region : nullptr;
+  e.empty = tab->empty.data();
+  e.scale = static_cast<float>(tab->size - 1);
+  return e;
 }
 
 template <Sampling S, typename Real>
 void Renderer::AbsorbLine(RayBundle& rays, detail::SliceLookup<S>& look,
   const glm::vec<3, Real>& l0, const glm::vec<3, Real>& perB, const glm::vec3& lineStep, double a,
-  double da, float path, int rLo, int rHi) const
+  double da, float path, Real bLo, Real bHi) const
 {
+  int rLo, rHi;
+  if (!look.OccupiedSpan(l0, perB, bLo, bHi))
+  {
+    return;
+  }
+  rays.Band(a, bLo, bHi, rLo, rHi);
   const bool region = vol->region.active;
   const float* extinction = tab->extinction.data();
   const float scale = static_cast<float>(tab->size - 1);
@@ -490,6 +577,7 @@ void Renderer::Composite(const detail::Plane& plane, const CompositePlane& cp, S
     return;
   }
   const detail::Emitter<I, H, Positional> em = this->MakeEmitter<I, H, Positional>();
+  const detail::Entries entries = this->MakeEntries();
   const float term = opt.termination;
   const float du = static_cast<float>(view.du), dt = static_cast<float>(view.dt);
 
@@ -505,7 +593,7 @@ void Renderer::Composite(const detail::Plane& plane, const CompositePlane& cp, S
   // index, -1 if nothing is there.
   auto sample = [&](detail::ViewRay<Acc>& ray, const glm::vec3& p, const typename detail::SliceLookup<S>::Cell& c,
                   float u, float t, float incident) {
-    const int idx = this->SampleIndex(look, c, p);
+    const int idx = entries.Of(look, c, p);
     if (idx >= 0)
     {
       em.Add(ray, idx, incident, look, c, u, t);
@@ -590,7 +678,7 @@ void Renderer::Composite(const detail::Plane& plane, const CompositePlane& cp, S
       {
         break; // adaptive termination: every column of the plane is opaque
       }
-      this->AbsorbLine(bundle, look, l0, colPerU, depthStep, t, dt, dt, 0, bundle.count - 1);
+      this->AbsorbLine(bundle, look, l0, colPerU, depthStep, t, dt, dt, -VTK_SLIT_FLOAT_INF, VTK_SLIT_FLOAT_INF);
     }
   }
 
@@ -611,6 +699,7 @@ void Renderer::General(const detail::Plane& plane, const CompositePlane& cp,
   const float* viewAlpha = tab->viewAlpha.data();
   const float term = opt.termination;
   auto open = [term](Acc T) { return T > Acc(0) && T >= term; };
+  const detail::Entries entries = this->MakeEntries();
   // Column i's sample k is at column(i) + (tMin + k dt) depthStep (At).
   auto column = [&](int i) { return cp.base + (i * view.du / view.du) * view.colStep; };
   auto depth = [&](int k) { return view.tMin + k * view.dt; };
@@ -629,7 +718,7 @@ void Renderer::General(const detail::Plane& plane, const CompositePlane& cp,
       const int r = look.occ0 ? look.Radius(c) : 0;
       // Empty space: the samples up to the skip's end hold nothing.
       const int next = r == 0 ? k + 1 : std::min(s.colLast[i] + 1, look.Skip(k, r, c));
-      const int idx = r == 0 ? this->SampleIndex(look, c, p) : -1;
+      const int idx = r == 0 ? entries.Of(look, c, p) : -1;
       if (idx >= 0)
       {
         T *= Acc(1) - viewAlpha[idx];

@@ -37,6 +37,7 @@ namespace slitlight
 {
 
 constexpr double VTK_SLIT_INF = std::numeric_limits<double>::infinity();
+constexpr float VTK_SLIT_FLOAT_INF = std::numeric_limits<float>::infinity();
 
 /// The preprocessed volume (section 3.1): densities linearly mapped to [0, 1].
 struct Volume
@@ -312,6 +313,7 @@ template <Sampling S>
 struct SliceLookup; // SlitLightComposite.h
 template <Incident I, Shading H, bool Positional>
 struct Emitter;
+struct Entries;
 
 /// A view ray's colour and transmittance (ABSORP_PATH2), in Acc precision.
 template <typename Acc>
@@ -773,13 +775,11 @@ private:
     double next, bool alongDepth) const
   {
     const double margin = view.du + view.dt;
-    int rLo, rHi;
-    rays.Band(a, rays.bandLo - margin, rays.bandHi + margin, rLo, rHi);
     // The line's points in index coordinates: l0 + b perB (At); perA: along a.
     const glm::dvec3 perA = alongDepth ? view.depthStep : view.colStep / view.du;
     const glm::dvec3 perB = alongDepth ? view.colStep / view.du : view.depthStep;
     this->AbsorbLine(rays, look, base + a * perA, perB, glm::vec3((next - a) * perA), a, next - a,
-      static_cast<float>(step), rLo, rHi);
+      static_cast<float>(step), rays.bandLo - margin, rays.bandHi + margin);
   }
 
   /// Before the first line aFirst of a sweep from the slit aL, the rays
@@ -799,19 +799,16 @@ private:
   }
 
   /// Equation 2 along the line l0 + b perB (index coordinates) at a: each
-  /// ray r in [rLo, rHi] is absorbed over `path` x its path per step. The
+  /// ray that crosses it within [bLo, bHi] is absorbed over `path` x its
+  /// path per step, where something is (SliceLookup::OccupiedSpan). The
   /// next line is at a + da, lineStep further: a ray in empty space is left
   /// alone for the lines it stays there (RayBundle::emptyUntil).
   template <Sampling S, typename Real>
   void AbsorbLine(RayBundle& rays, detail::SliceLookup<S>& look, const glm::vec<3, Real>& l0,
     const glm::vec<3, Real>& perB, const glm::vec3& lineStep, double a, double da, float path,
-    int rLo, int rHi) const;
+    Real bLo, Real bHi) const;
 
-  /// The table entry of the density at cell c (point p), or -1 where
-  /// nothing absorbs or returns light (empty, or cut away).
-  template <Sampling S, typename Point>
-  int SampleIndex(const detail::SliceLookup<S>& look,
-    const typename detail::SliceLookup<S>::Cell& c, const Point& p) const;
+  detail::Entries MakeEntries() const;
 
   template <Incident I, Shading H, bool Positional>
   detail::Emitter<I, H, Positional> MakeEmitter() const;
@@ -939,7 +936,16 @@ private:
         for (int k = kFirst; k >= 0 && k < nT; k += dir)
         {
           const double t = view.tMin + k * dt;
-          for (int i = iLo; i <= iHi; ++i)
+          int i0 = iLo, i1 = iHi;
+          if (pos)
+          {
+            // The wedge's columns, and one more each side (depthWise decides).
+            const double half = std::abs(t - tL);
+            // (clamped in double: a far slit's wedge does not fit an int)
+            i0 = static_cast<int>(std::max<double>(iLo, std::floor((uL - half) / du) - 1));
+            i1 = static_cast<int>(std::min<double>(iHi, std::ceil((uL + half) / du) + 1));
+          }
+          for (int i = i0; i <= i1; ++i)
           {
             if (needed(i, k) && (!pos || depthWise(i, k)))
             {
