@@ -690,7 +690,8 @@ void Renderer::Composite(const detail::Plane& plane, const CompositePlane& cp, S
 /// (SweepLight), then the view rays are composited front to back. Only the
 /// samples the view rays reach before they are opaque, and that hold
 /// something, are lit and composited. (In double, as the light rays: float
-/// positions moved the samples across table entries.)
+/// positions moved the samples across table entries. Never a tilted plane:
+/// those are sampled in place only when one pass is exact.)
 template <Sampling S, Shading H, bool Positional, typename Acc>
 void Renderer::General(const detail::Plane& plane, const CompositePlane& cp,
   detail::SliceLookup<S>& look, Scratch& s) const
