@@ -60,6 +60,7 @@ struct SliceLookup
   int nx = 1;
   int di = 0, dj = 0;                       // offsets to the next voxel in x and y (0 for one voxel)
   float xMax = 0.0f, yMax = 0.0f;
+  int iLast = 0, jLast = 0; // the last cells' first voxels
   float lo[3] = { 0.0f }, hi[3] = { 0.0f }; // the volume's extent, to rounding (Inside)
   double z = 0.0;                           // the plane's index height (region tests)
   const unsigned char *occ0 = nullptr, *occ1 = nullptr; // the slices' EmptyRadius (null: no skipping)
@@ -80,6 +81,8 @@ struct SliceLookup
     dj = v.dims[1] > 1 ? v.dims[0] : 0;
     xMax = static_cast<float>(v.dims[0] - 1);
     yMax = static_cast<float>(v.dims[1] - 1);
+    iLast = std::max(v.dims[0] - 2, 0);
+    jLast = std::max(v.dims[1] - 2, 0);
     for (int a = 0; a < 3; ++a)
     {
       // (1e-4: float rounding at 256; a lone sample is one voxel thick)
@@ -225,6 +228,25 @@ struct SliceLookup
     size_t at;
   };
 
+  /// Locate in two steps, for a loop that may skip before it interpolates:
+  /// Place (the clamped position and the cell) then Weigh (the rest).
+  SLITLIGHT_INLINE Cell Place(float x, float y) const
+  {
+    Cell c;
+    c.x = ClampTo(x, xMax);
+    c.y = ClampTo(y, yMax);
+    c.i = std::min(static_cast<int>(c.x), iLast);
+    c.j = std::min(static_cast<int>(c.y), jLast);
+    return c;
+  }
+
+  SLITLIGHT_INLINE void Weigh(Cell& c) const
+  {
+    c.fx = c.x - c.i;
+    c.fy = c.y - c.j;
+    c.at = static_cast<size_t>(c.j) * nx + c.i;
+  }
+
   /// (Real: the precision of the position and of the weights' subtraction.)
   template <typename Real>
   SLITLIGHT_INLINE Cell Locate(Real x, Real y) const
@@ -233,8 +255,8 @@ struct SliceLookup
     const Real cx = ClampTo(x, static_cast<Real>(xMax)), cy = ClampTo(y, static_cast<Real>(yMax));
     c.x = static_cast<float>(cx);
     c.y = static_cast<float>(cy);
-    c.i = std::min(static_cast<int>(cx), std::max(nx - 2, 0));
-    c.j = std::min(static_cast<int>(cy), std::max(static_cast<int>(yMax) - 1, 0));
+    c.i = std::min(static_cast<int>(cx), iLast);
+    c.j = std::min(static_cast<int>(cy), jLast);
     c.fx = static_cast<float>(cx - c.i);
     c.fy = static_cast<float>(cy - c.j);
     c.at = static_cast<size_t>(c.j) * nx + c.i;
@@ -682,7 +704,7 @@ void Renderer::Composite(const detail::Plane& plane, const CompositePlane& cp, S
         {
           look.AtZ(p.z);
         }
-        const auto c = look.Locate(p.x, p.y);
+        auto c = look.Place(p.x, p.y);
         const int r = look.occ0 ? look.Radius(c) : 0;
         if (r > 0)
         {
@@ -690,6 +712,7 @@ void Renderer::Composite(const detail::Plane& plane, const CompositePlane& cp, S
           k = S == Sampling::Free ? look.SkipTilted(c, p.z, k) : look.Skip(k, r, c);
           continue;
         }
+        look.Weigh(c);
         look.PrefetchAhead(c);
         const int idx = sample(ray, p, c, i * du, view.tMin + fk * dt, lightT);
         if (I == Incident::AlongView && idx >= 0)
