@@ -684,7 +684,8 @@ void Renderer::Composite(const detail::Plane& plane, const CompositePlane& cp, S
     }
     return idx;
   };
-  auto open = [term](Acc T) { return T > Acc(0) && T >= term; };
+  const Acc termAcc = term; // (converted once, not per step)
+  auto open = [termAcc](Acc T) { return T > Acc(0) && T >= termAcc; };
 
   if (I != Incident::Rays)
   {
@@ -785,7 +786,8 @@ void Renderer::General(const detail::Plane& plane, const CompositePlane& cp,
   const int w = view.width;
   const float* viewAlpha = tab->viewAlpha.data();
   const float term = opt.termination;
-  auto open = [term](Acc T) { return T > Acc(0) && T >= term; };
+  const Acc termAcc = term; // (converted once, not per step)
+  auto open = [termAcc](Acc T) { return T > Acc(0) && T >= termAcc; };
   const detail::Entries entries = this->MakeEntries();
   // Column i's sample k is at column(i) + (tMin + k dt) depthStep (At).
   auto column = [&](int i) { return cp.base + (i * view.du / view.du) * view.colStep; };
