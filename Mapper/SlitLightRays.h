@@ -71,9 +71,13 @@ struct RayBundle
     {
       std::swap(c0, c1);
     }
-    // (clamped in double first: a ray index far outside [0, count) does not fit an int)
-    rLo = static_cast<int>(std::floor(std::max(c0, -1.0))) - 1;
-    rHi = static_cast<int>(std::ceil(std::min(c1, static_cast<double>(count)))) + 1;
+    // (clamped to [-1, count] in double first: a ray index far outside does
+    // not fit an int; NaN, from an unbounded line, keeps every ray)
+    const double n = static_cast<double>(count);
+    const double lo = c0 >= -1.0 ? std::min(c0, n) : -1.0;
+    const double hi = c1 <= n ? std::max(c1, -1.0) : n;
+    rLo = static_cast<int>(std::floor(lo)) - 1;
+    rHi = static_cast<int>(std::ceil(hi)) + 1;
     rLo = std::max(rLo, 0);
     rHi = std::min(rHi, count - 1);
   }
