@@ -263,10 +263,16 @@ struct SliceLookup
     return c;
   }
 
+  /// The index in a slice's block maps of the block a cell lies in.
+  SLITLIGHT_INLINE size_t BlockAt(const Cell& c) const
+  {
+    return static_cast<size_t>(c.j >> BlockShift) * bx + (c.i >> BlockShift);
+  }
+
   /// The empty-space distance of the block a cell lies in (0: occupied).
   SLITLIGHT_INLINE int Radius(const Cell& c) const
   {
-    const size_t at = static_cast<size_t>(c.j >> BlockShift) * bx + (c.i >> BlockShift);
+    const size_t at = this->BlockAt(c);
     return (S == Sampling::Between || S == Sampling::Free) ? std::min(occ0[at], occ1[at]) : occ0[at];
   }
 
@@ -280,7 +286,7 @@ struct SliceLookup
     {
       // Or the exit from the strip of empty blocks ahead, if further (the
       // ray lies in both empty regions up to its exit from either).
-      const size_t at = static_cast<size_t>(c.j >> BlockShift) * bx + (c.i >> BlockShift);
+      const size_t at = this->BlockAt(c);
       const int n = S == Sampling::Between ? std::min(run0[at], run1[at]) : run0[at];
       steps = std::max(steps, this->StripExit(c, n));
     }
@@ -291,13 +297,10 @@ struct SliceLookup
   /// (RunAhead, with the RunReach blocks on either side and at its ends).
   SLITLIGHT_INLINE float StripExit(const Cell& c, int n) const
   {
-    const float size = static_cast<float>(1 << BlockShift);
     const int a = c.i >> BlockShift, b = c.j >> BlockShift;
-    int loA = a - RunReach, hiA = a + RunReach + 1, loB = b - RunReach, hiB = b + RunReach + 1;
-    int& lo = vol->runAxis == 0 ? loA : loB;
-    int& hi = vol->runAxis == 0 ? hiA : hiB;
-    (vol->runSign > 0 ? hi : lo) += vol->runSign * (n - 1);
-    return std::min(Exit(c.x, perStep.x, loA * size, hiA * size), Exit(c.y, perStep.y, loB * size, hiB * size));
+    int lo[2] = { a - RunReach, b - RunReach }, hi[2] = { a + RunReach + 1, b + RunReach + 1 };
+    (vol->runSign > 0 ? hi : lo)[vol->runAxis] += vol->runSign * (n - 1);
+    return this->BoxExit(c, lo, hi, perStep);
   }
 
   /// The samples from c to the ray's exit from the square of blocks within
@@ -309,10 +312,17 @@ struct SliceLookup
   }
   SLITLIGHT_INLINE float SquareExit(const Cell& c, int reach, const glm::vec3& per) const
   {
-    const float size = static_cast<float>(1 << BlockShift);
     const int a = c.i >> BlockShift, b = c.j >> BlockShift;
-    return std::min(Exit(c.x, per.x, (a - reach) * size, (a + reach + 1) * size),
-      Exit(c.y, per.y, (b - reach) * size, (b + reach + 1) * size));
+    const int lo[2] = { a - reach, b - reach }, hi[2] = { a + reach + 1, b + reach + 1 };
+    return this->BoxExit(c, lo, hi, per);
+  }
+
+  /// The samples from c to the ray's exit from blocks [lo, hi) in x and y.
+  static SLITLIGHT_INLINE float BoxExit(const Cell& c, const int lo[2], const int hi[2], const glm::vec3& per)
+  {
+    const float size = static_cast<float>(1 << BlockShift);
+    return std::min(
+      Exit(c.x, per.x, lo[0] * size, hi[0] * size), Exit(c.y, per.y, lo[1] * size, hi[1] * size));
   }
 
   /// The ray's exit from [lo, hi) along one axis, in samples (per: the
@@ -371,7 +381,7 @@ struct SliceLookup
   /// ray leaves at its exit from the square or from the slab's heights.
   SLITLIGHT_INLINE int SkipTilted(const Cell& c, float z, int k) const
   {
-    const size_t at = static_cast<size_t>(c.j >> BlockShift) * bx + (c.i >> BlockShift);
+    const size_t at = this->BlockAt(c);
     int reach = std::min(occ0[at], occ1[at]) - 1; // empty blocks on every side
     float zLo = static_cast<float>(kCur), zHi = kCur + 1.0f; // the cell's heights
     const unsigned char* slabs[2] = { vol->slabRadius, vol->nearRadius };
@@ -685,7 +695,6 @@ void Renderer::Composite(const detail::Plane& plane, const CompositePlane& cp, S
     return idx;
   };
   const Acc termAcc = term; // (converted once, not per step)
-  auto open = [termAcc](Acc T) { return T > Acc(0) && T >= termAcc; };
 
   if (I != Incident::Rays)
   {
@@ -697,7 +706,7 @@ void Renderer::Composite(const detail::Plane& plane, const CompositePlane& cp, S
       detail::ViewRay<Acc>& ray = rays[i - cp.iLo];
       const glm::vec3 c0(origin + static_cast<double>(i) * view.colStep);
       float lightT = 1.0f; // ABSORP_PATH1 of this column's light ray
-      for (int k = s.colFirst[i]; k <= s.colLast[i] && open(ray.T);)
+      for (int k = s.colFirst[i]; k <= s.colLast[i] && detail::Open(ray.T, termAcc);)
       {
         const float fk = static_cast<float>(k);
         const glm::vec3 p = c0 + fk * depthStep;
@@ -742,7 +751,7 @@ void Renderer::Composite(const detail::Plane& plane, const CompositePlane& cp, S
       for (int i = cp.iLo; i <= cp.iHi; ++i)
       {
         detail::ViewRay<Acc>& ray = rays[i - cp.iLo];
-        const bool isOpen = open(ray.T);
+        const bool isOpen = detail::Open(ray.T, termAcc);
         anyOpen = anyOpen || (isOpen && k <= s.colLast[i]); // a column past the volume is done
         if (k < s.colFirst[i] || k > s.colLast[i] || !isOpen)
         {
@@ -787,7 +796,6 @@ void Renderer::General(const detail::Plane& plane, const CompositePlane& cp,
   const float* viewAlpha = tab->viewAlpha.data();
   const float term = opt.termination;
   const Acc termAcc = term; // (converted once, not per step)
-  auto open = [termAcc](Acc T) { return T > Acc(0) && T >= termAcc; };
   const detail::Entries entries = this->MakeEntries();
   // Column i's sample k is at column(i) + (tMin + k dt) depthStep (At).
   auto column = [&](int i) { return cp.base + (i * view.du / view.du) * view.colStep; };
@@ -800,7 +808,7 @@ void Renderer::General(const detail::Plane& plane, const CompositePlane& cp,
     const glm::dvec3 c0 = column(i);
     int k = s.colFirst[i];
     // The view transmittance alone says where the column becomes opaque.
-    for (Acc T = 1; k <= s.colLast[i] && open(T);)
+    for (Acc T = 1; k <= s.colLast[i] && detail::Open(T, termAcc);)
     {
       const glm::dvec3 p = c0 + depth(k) * view.depthStep;
       const auto c = look.Locate(p.x, p.y);

@@ -596,9 +596,11 @@ inline glm::vec3 Emission(const Sample& smp, float incident, const Light& light,
 
 /// A view ray goes on while light still reaches the viewer through it and
 /// its transmittance has not fallen below the termination threshold.
-inline bool Open(float transmittance, float threshold)
+/// (Real: the accumulator's type; the threshold converted to it once.)
+template <typename Real>
+inline bool Open(Real transmittance, Real threshold)
 {
-  return transmittance > 0.0f && transmittance >= threshold;
+  return transmittance > Real(0) && transmittance >= threshold;
 }
 
 } // namespace detail
