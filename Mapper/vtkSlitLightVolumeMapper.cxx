@@ -114,8 +114,9 @@ struct vtkSlitLightVolumeMapper::Internals
   vtkVolumeProperty* tablesProperty = nullptr;
   slitlight::FrameTables frameTables;
   unsigned long tablesGeneration = 0;  // counts the rebuilds of tables
-  // Empty-space skipping, per block and per fine block: the distance to a
-  // non-empty one under the tables; kept while the volume and tables stand.
+  // Empty-space skipping, per 2x2 block: the distance to a non-empty one
+  // under the tables, and its least over slabs of slices; kept while the
+  // volume and tables stand.
   std::vector<unsigned char> emptyRadius, slabRadius, nearRadius;
   std::array<unsigned long, 3> skipKey{}; // the volume, its generation, the tables' generation
   std::vector<unsigned char> runAhead;    // RunAhead for the last view's direction
