@@ -44,6 +44,15 @@ SLITLIGHT_INLINE Real ClampTo(Real x, Real hi)
   const Real lo = x > Real(0) ? x : Real(0);
   return lo < hi ? lo : hi;
 }
+#if SLITLIGHT_SSE2
+/// The same in two instructions (GCC compiled the float one above to a
+/// compare and three masks per bound): maxss gives its second operand for
+/// NaN, minss its second when not less.
+SLITLIGHT_INLINE float ClampTo(float x, float hi)
+{
+  return _mm_cvtss_f32(_mm_min_ss(_mm_max_ss(_mm_set_ss(x), _mm_setzero_ps()), _mm_set_ss(hi)));
+}
+#endif
 
 /// In-plane lookups of the density and its gradient for one plane (for a
 /// tilted plane, in the two slices around the current sample: AtZ).

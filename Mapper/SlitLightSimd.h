@@ -6,6 +6,13 @@
 
 #include <cstring>
 
+#if defined(__SSE2__) || defined(_M_X64) || (defined(_M_IX86_FP) && _M_IX86_FP >= 2)
+#define SLITLIGHT_SSE2 1
+#include <emmintrin.h>
+#else
+#define SLITLIGHT_SSE2 0
+#endif
+
 #include <glm/glm.hpp>
 #if GLM_CONFIG_ALIGNED_GENTYPES == GLM_ENABLE
 #include <glm/gtc/type_aligned.hpp>
