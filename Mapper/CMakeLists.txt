@@ -14,6 +14,7 @@ set(private_headers
   SlitLightTables.h
   SlitLightPrepared.h
   SlitLightReslice.h
+  SlitLightShader.h
   SlitLightSimd.h)
 
 vtk_module_add_module(SlitLight::vtkSlitLight

@@ -10,6 +10,8 @@
 #ifndef SlitLightComposite_h
 #define SlitLightComposite_h
 
+#include "SlitLightShader.h"
+
 #include <cstdint>
 #include <cstring>
 
@@ -454,63 +456,6 @@ struct SliceLookup
   }
 };
 
-/// The reflection of the slit light in a parallel view (equations 4-7),
-/// with what does not change within a frame worked out once.
-template <Shading H, bool Positional>
-struct Shader
-{
-  vec4a toView[3];            // index gradient -> (u, t, up): the matrix's columns
-  glm::vec3 lightDir{ 0.0f }; // directional: unit vector to the light
-  glm::vec2 lightPos{ 0.0f }; // positional: (u, t) of the slit
-  float power = 1.0f;
-  const float* powTable = nullptr; // x^power on [0, 1], powSize entries; null: std::pow
-  int powSize = 0;
-
-  SLITLIGHT_INLINE float Pow(float x) const
-  {
-    if (!powTable)
-    {
-      return std::pow(x, power);
-    }
-    const float c = x * (powSize - 1);
-    const int i = std::min(static_cast<int>(c), powSize - 2);
-    return Lerp(powTable[i], powTable[i + 1], c - i);
-  }
-
-  /// The Phong weights of a sample with index gradient g at (u, t):
-  /// max(N.L, 0) for the diffuse term and (R.V)^power for the specular one.
-  SLITLIGHT_INLINE glm::vec2 Phong(const vec4a& g, float u, float t) const
-  {
-    const vec4a v = toView[0] * g.x + toView[1] * g.y + toView[2] * g.z;
-    glm::vec3 n(v.x, v.y, v.z);
-    const float len2 = glm::dot(n, n);
-    if (!(len2 > 1e-24f))
-    {
-      return glm::vec2(0.0f); // no surface: no reflection (and no NaN)
-    }
-    n *= 1.0f / std::sqrt(len2);
-    if (n.y > 0.0f)
-    {
-      n = -n; // two-sided: the normal faces the viewer (V = -t)
-    }
-    glm::vec3 l = lightDir;
-    if (Positional)
-    {
-      const glm::vec2 toLight(lightPos.x - u, lightPos.y - t);
-      const float d = glm::length(toLight);
-      l = d > 0.0f ? glm::vec3(toLight / d, 0.0f) : glm::vec3(0.0f, -1.0f, 0.0f);
-    }
-    const float ndotl = glm::dot(n, l);
-    glm::vec2 w(std::max(ndotl, 0.0f), 0.0f);
-    if (H == Shading::Phong)
-    {
-      // R.V with V = (0, -1, 0): minus the t component of R = 2 (n.l) n - l.
-      w.y = this->Pow(std::max(-(2.0f * ndotl * n.y - l.y), 0.0f));
-    }
-    return w;
-  }
-};
-
 /// A sample's table entry, or -1 where nothing absorbs or returns light
 /// (empty, or cut away by cropping or clipping).
 struct Entries
@@ -532,6 +477,20 @@ struct Entries
   }
 };
 
+/// Lit samples of a plane's view rays waiting for their Phong weights, in
+/// the order they were met: Shader::Phong4 shades them four at a time.
+template <typename Acc>
+struct LitBatch
+{
+  static constexpr int Size = 16; // (a multiple of 4)
+  vec4a g[Size];                  // index gradients (0 where unlit)
+  float u[Size], t[Size];         // positions in the plane (positional light)
+  float incident[Size];
+  int idx[Size], ray[Size]; // table entries, view rays
+  Acc T[Size];              // each view ray's transmittance in front of the sample
+  int n = 0;
+};
+
 /// One sample of table entry idx lit by `incident` (equations 3-7): the
 /// light it returns towards the viewer is added to the view ray through what
 /// lies in front of it, then the view ray is attenuated (ABSORP_PATH2).
@@ -546,11 +505,76 @@ struct Emitter
   SLITLIGHT_INLINE void Add(ViewRay<Acc>& ray, int idx, float incident, const Look& look,
     const typename Look::Cell& c, float u, float t) const
   {
+    glm::vec2 w(0.0f);
+    if (H != Shading::Off && incident > 0.0f)
+    {
+      w = shader.Phong(look.Gradient(c), u, t);
+    }
+    this->Emit(ray, ray.T, idx, incident, w);
+    ray.T *= Acc(1) - viewAlpha[idx];
+  }
+
+  /// Add, with the reflection worked out later (Flush) for shading on:
+  /// the view ray's transmittance is updated now, so that termination
+  /// sees it at once.
+  template <typename Acc, typename Look>
+  SLITLIGHT_INLINE void Defer(LitBatch<Acc>& b, std::vector<ViewRay<Acc>>& rays, int ray, int idx,
+    float incident, const Look& look, const typename Look::Cell& c, float u, float t) const
+  {
+    ViewRay<Acc>& r = rays[ray];
+    if (H == Shading::Off)
+    {
+      this->Add(r, idx, incident, look, c, u, t);
+      return;
+    }
+    const int k = b.n++;
+    b.g[k] = incident > 0.0f ? look.Gradient(c) : vec4a(0.0f);
+    b.u[k] = u;
+    b.t[k] = t;
+    b.incident[k] = incident;
+    b.idx[k] = idx;
+    b.ray[k] = ray;
+    b.T[k] = r.T;
+    r.T *= Acc(1) - viewAlpha[idx];
+    if (b.n == b.Size)
+    {
+      this->Flush(b, rays);
+    }
+  }
+
+  /// The deferred samples' light, added to their view rays in order.
+  template <typename Acc>
+  void Flush(LitBatch<Acc>& b, std::vector<ViewRay<Acc>>& rays) const
+  {
+    if (H == Shading::Off)
+    {
+      return;
+    }
+    for (int k = b.n; k % 4 != 0; ++k)
+    {
+      b.g[k] = vec4a(0.0f); // (unused lanes)
+      b.u[k] = b.t[k] = 0.0f;
+    }
+    alignas(16) float wx[LitBatch<Acc>::Size], wy[LitBatch<Acc>::Size];
+    for (int k = 0; k < b.n; k += 4)
+    {
+      shader.Phong4(b.g + k, b.u + k, b.t + k, wx + k, wy + k);
+    }
+    for (int k = 0; k < b.n; ++k)
+    {
+      this->Emit(rays[b.ray[k]], b.T[k], b.idx[k], b.incident[k], glm::vec2(wx[k], wy[k]));
+    }
+    b.n = 0;
+  }
+
+  /// The light of entry idx with Phong weights w, through transmittance T, into ray.
+  template <typename Acc>
+  SLITLIGHT_INLINE void Emit(ViewRay<Acc>& ray, Acc T, int idx, float incident, const glm::vec2& w) const
+  {
     const SampleLight& sl = sampleLight[idx];
     vec4a lit = sl.scatter;
     if (H != Shading::Off && incident > 0.0f)
     {
-      const glm::vec2 w = shader.Phong(look.Gradient(c), u, t);
       lit += w.x * sl.diffuse;
       if (H == Shading::Phong)
       {
@@ -558,10 +582,9 @@ struct Emitter
       }
     }
     const vec4a e = incident * lit + sl.ambient;
-    ray.r += ray.T * e.x;
-    ray.g += ray.T * e.y;
-    ray.b += ray.T * e.z;
-    ray.T *= Acc(1) - viewAlpha[idx];
+    ray.r += T * e.x;
+    ray.g += T * e.y;
+    ray.b += T * e.z;
   }
 };
 
@@ -692,14 +715,16 @@ void Renderer::Composite(const detail::Plane& plane, const CompositePlane& cp, S
   std::vector<detail::ViewRay<Acc>>& rays = ViewRays<Acc>(s);
   rays.assign(static_cast<size_t>(cp.iHi - cp.iLo + 1), detail::ViewRay<Acc>());
 
-  // One sample (equations 3-7, ABSORP_PATH2); returns the density's table
-  // index, -1 if nothing is there.
-  auto sample = [&](detail::ViewRay<Acc>& ray, const glm::vec3& p, const typename detail::SliceLookup<S>::Cell& c,
-                  float u, float t, float incident) {
+  // One sample of view ray `ray` (equations 3-7, ABSORP_PATH2; its
+  // reflection deferred to the batch); returns the density's table index,
+  // -1 if nothing is there.
+  detail::LitBatch<Acc> batch;
+  auto sample = [&](int ray, const glm::vec3& p, const typename detail::SliceLookup<S>::Cell& c, float u,
+                  float t, float incident) {
     const int idx = entries.Of(look, c, p);
     if (idx >= 0)
     {
-      em.Add(ray, idx, incident, look, c, u, t);
+      em.Defer(batch, rays, ray, idx, incident, look, c, u, t);
     }
     return idx;
   };
@@ -733,7 +758,7 @@ void Renderer::Composite(const detail::Plane& plane, const CompositePlane& cp, S
         }
         look.Weigh(c);
         look.PrefetchAhead(c);
-        const int idx = sample(ray, p, c, i * du, view.tMin + fk * dt, lightT);
+        const int idx = sample(i - cp.iLo, p, c, i * du, view.tMin + fk * dt, lightT);
         if (I == Incident::AlongView && idx >= 0)
         {
           lightT *= stepT[idx];
@@ -777,7 +802,7 @@ void Renderer::Composite(const detail::Plane& plane, const CompositePlane& cp, S
         {
           continue; // empty space
         }
-        sample(ray, p, c, u, t, bundle.Light(static_cast<double>(t), static_cast<double>(u)));
+        sample(i - cp.iLo, p, c, u, t, bundle.Light(static_cast<double>(t), static_cast<double>(u)));
       }
       if (!anyOpen)
       {
@@ -787,6 +812,7 @@ void Renderer::Composite(const detail::Plane& plane, const CompositePlane& cp, S
     }
   }
 
+  em.Flush(batch, rays);
   detail::StoreViewRays(rays, cp.iLo, cp.iHi, s);
 }
 
@@ -842,9 +868,9 @@ void Renderer::General(const detail::Plane& plane, const CompositePlane& cp,
     this->MakeEmitter<Incident::Swept, H, Positional>();
   std::vector<detail::ViewRay<Acc>>& rays = ViewRays<Acc>(s);
   rays.assign(static_cast<size_t>(cp.iHi - cp.iLo + 1), detail::ViewRay<Acc>());
+  detail::LitBatch<Acc> batch;
   for (int i = cp.iLo; i <= cp.iHi; ++i)
   {
-    detail::ViewRay<Acc>& ray = rays[i - cp.iLo];
     const glm::dvec3 c0 = column(i);
     for (int k = s.colFirst[i]; k <= s.colLast[i]; ++k)
     {
@@ -854,11 +880,12 @@ void Renderer::General(const detail::Plane& plane, const CompositePlane& cp,
       {
         const double t = depth(k);
         const glm::dvec3 p = c0 + t * view.depthStep;
-        em.Add(ray, idx, s.field[at], look, look.Locate(p.x, p.y), static_cast<float>(i * view.du),
-          static_cast<float>(t));
+        em.Defer(batch, rays, i - cp.iLo, idx, s.field[at], look, look.Locate(p.x, p.y),
+          static_cast<float>(i * view.du), static_cast<float>(t));
       }
     }
   }
+  em.Flush(batch, rays);
   detail::StoreViewRays(rays, cp.iLo, cp.iHi, s);
 }
 

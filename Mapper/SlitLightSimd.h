@@ -6,11 +6,17 @@
 
 #include <cstring>
 
+// SSE2 intrinsics where the processor has them (-DSLITLIGHT_SSE2=0 builds
+// the plain C++ that must give the same images, to check them).
+#ifndef SLITLIGHT_SSE2
 #if defined(__SSE2__) || defined(_M_X64) || (defined(_M_IX86_FP) && _M_IX86_FP >= 2)
 #define SLITLIGHT_SSE2 1
-#include <emmintrin.h>
 #else
 #define SLITLIGHT_SSE2 0
+#endif
+#endif
+#if SLITLIGHT_SSE2
+#include <emmintrin.h>
 #endif
 
 #include <glm/glm.hpp>

@@ -1,0 +1,182 @@
+// SlitLightShader.h: the reflection of the slit light (section 3.2,
+// equations 4-7): Phong with gradient normals, two-sided, ambient 0, for
+// one sample (Phong) or four at once (Phong4: the same operations lane by
+// lane, so the same bits). Included by SlitLightComposite.h.
+#ifndef SlitLightShader_h
+#define SlitLightShader_h
+
+#include <cmath>
+
+namespace slitlight
+{
+namespace detail
+{
+
+/// The reflection of the slit light in a parallel view (equations 4-7),
+/// with what does not change within a frame worked out once.
+template <Shading H, bool Positional>
+struct Shader
+{
+  vec4a toView[3];            // index gradient -> (u, t, up): the matrix's columns
+  glm::vec3 lightDir{ 0.0f }; // directional: unit vector to the light
+  glm::vec2 lightPos{ 0.0f }; // positional: (u, t) of the slit
+  float power = 1.0f;
+  const float* powTable = nullptr; // x^power on [0, 1], powSize entries; null: std::pow
+  int powSize = 0;
+
+  SLITLIGHT_INLINE float Pow(float x) const
+  {
+    if (!powTable)
+    {
+      return std::pow(x, power);
+    }
+    const float c = x * (powSize - 1);
+    const int i = std::min(static_cast<int>(c), powSize - 2);
+    return Lerp(powTable[i], powTable[i + 1], c - i);
+  }
+
+  /// The Phong weights of a sample with index gradient g at (u, t):
+  /// max(N.L, 0) for the diffuse term and (R.V)^power for the specular one.
+  SLITLIGHT_INLINE glm::vec2 Phong(const vec4a& g, float u, float t) const
+  {
+    const vec4a v = toView[0] * g.x + toView[1] * g.y + toView[2] * g.z;
+    glm::vec3 n(v.x, v.y, v.z);
+    const float len2 = glm::dot(n, n);
+    if (!(len2 > 1e-24f))
+    {
+      return glm::vec2(0.0f); // no surface: no reflection (and no NaN)
+    }
+    n *= 1.0f / std::sqrt(len2);
+    if (n.y > 0.0f)
+    {
+      n = -n; // two-sided: the normal faces the viewer (V = -t)
+    }
+    glm::vec3 l = lightDir;
+    if (Positional)
+    {
+      const glm::vec2 toLight(lightPos.x - u, lightPos.y - t);
+      const float d = glm::length(toLight);
+      l = d > 0.0f ? glm::vec3(toLight / d, 0.0f) : glm::vec3(0.0f, -1.0f, 0.0f);
+    }
+    const float ndotl = glm::dot(n, l);
+    glm::vec2 w(std::max(ndotl, 0.0f), 0.0f);
+    if (H == Shading::Phong)
+    {
+      // R.V with V = (0, -1, 0): minus the t component of R = 2 (n.l) n - l.
+      w.y = this->Pow(std::max(-(2.0f * ndotl * n.y - l.y), 0.0f));
+    }
+    return w;
+  }
+
+  /// Phong for the four samples g[0..3] at (u[k], t[k]): the diffuse
+  /// weights into wx[0..3], the specular ones into wy[0..3]. The shaded
+  /// samples of a plane are a third of its time; four lanes cost about what
+  /// one did.
+  SLITLIGHT_INLINE void Phong4(const vec4a* g, const float* u, const float* t, float* wx, float* wy) const
+  {
+#if SLITLIGHT_SSE2
+    // (std::max(a, b) is _mm_max_ps(b, a): both give a for NaN)
+    __m128 gx = Load(g[0]), gy = Load(g[1]), gz = Load(g[2]), gw = Load(g[3]);
+    _MM_TRANSPOSE4_PS(gx, gy, gz, gw); // lane k: sample k
+    const __m128 zero = _mm_setzero_ps();
+    __m128 v[3];
+    for (int c = 0; c < 3; ++c)
+    {
+      v[c] = _mm_add_ps(_mm_add_ps(_mm_mul_ps(_mm_set1_ps(toView[0][c]), gx),
+                          _mm_mul_ps(_mm_set1_ps(toView[1][c]), gy)),
+        _mm_mul_ps(_mm_set1_ps(toView[2][c]), gz));
+    }
+    const __m128 len2 =
+      _mm_add_ps(_mm_add_ps(_mm_mul_ps(v[0], v[0]), _mm_mul_ps(v[1], v[1])), _mm_mul_ps(v[2], v[2]));
+    const __m128 surface = _mm_cmpgt_ps(len2, _mm_set1_ps(1e-24f)); // else no reflection
+    const __m128 inv = _mm_div_ps(_mm_set1_ps(1.0f), _mm_sqrt_ps(len2));
+    __m128 n[3];
+    for (int c = 0; c < 3; ++c)
+    {
+      n[c] = _mm_mul_ps(v[c], inv);
+    }
+    // Two-sided: flip the normals whose t component is positive.
+    const __m128 flip = _mm_and_ps(_mm_cmpgt_ps(n[1], zero), _mm_set1_ps(-0.0f));
+    for (int c = 0; c < 3; ++c)
+    {
+      n[c] = _mm_xor_ps(n[c], flip);
+    }
+    __m128 l[3] = { _mm_set1_ps(lightDir.x), _mm_set1_ps(lightDir.y), _mm_set1_ps(lightDir.z) };
+    if (Positional)
+    {
+      const __m128 tx = _mm_sub_ps(_mm_set1_ps(lightPos.x), _mm_loadu_ps(u));
+      const __m128 ty = _mm_sub_ps(_mm_set1_ps(lightPos.y), _mm_loadu_ps(t));
+      const __m128 d = _mm_sqrt_ps(_mm_add_ps(_mm_mul_ps(tx, tx), _mm_mul_ps(ty, ty)));
+      const __m128 away = _mm_cmpgt_ps(d, zero);
+      l[0] = _mm_and_ps(away, _mm_div_ps(tx, d));
+      l[1] = Select(away, _mm_div_ps(ty, d), _mm_set1_ps(-1.0f));
+      l[2] = zero;
+    }
+    const __m128 ndotl =
+      _mm_add_ps(_mm_add_ps(_mm_mul_ps(n[0], l[0]), _mm_mul_ps(n[1], l[1])), _mm_mul_ps(n[2], l[2]));
+    _mm_storeu_ps(wx, _mm_and_ps(surface, _mm_max_ps(zero, ndotl)));
+    if (H == Shading::Phong)
+    {
+      const __m128 rv = _mm_xor_ps(
+        _mm_sub_ps(_mm_mul_ps(_mm_add_ps(ndotl, ndotl), n[1]), l[1]), _mm_set1_ps(-0.0f));
+      // (no surface: 0, so that the table index stays in range)
+      _mm_storeu_ps(wy, _mm_and_ps(surface, this->Pow4(_mm_and_ps(surface, _mm_max_ps(zero, rv)))));
+    }
+    else
+    {
+      _mm_storeu_ps(wy, zero);
+    }
+#else
+    for (int k = 0; k < 4; ++k)
+    {
+      const glm::vec2 w = this->Phong(g[k], u[k], t[k]);
+      wx[k] = w.x;
+      wy[k] = w.y;
+    }
+#endif
+  }
+
+#if SLITLIGHT_SSE2
+  static SLITLIGHT_INLINE __m128 Load(const vec4a& a) { return _mm_loadu_ps(&a.x); }
+
+  /// mask ? a : b, lane by lane.
+  static SLITLIGHT_INLINE __m128 Select(__m128 mask, __m128 a, __m128 b)
+  {
+    return _mm_or_ps(_mm_and_ps(mask, a), _mm_andnot_ps(mask, b));
+  }
+
+  /// Pow of four values >= 0 (as Pow: min(int(c), size - 2) is
+  /// int(min(c, size - 2)) for c >= 0).
+  SLITLIGHT_INLINE __m128 Pow4(__m128 x) const
+  {
+    alignas(16) float in[4], out[4];
+    if (!powTable)
+    {
+      _mm_store_ps(in, x);
+      for (int k = 0; k < 4; ++k)
+      {
+        out[k] = std::pow(in[k], power);
+      }
+      return _mm_load_ps(out);
+    }
+    const __m128 c = _mm_mul_ps(x, _mm_set1_ps(static_cast<float>(powSize - 1)));
+    const __m128i i = _mm_cvttps_epi32(_mm_min_ps(c, _mm_set1_ps(static_cast<float>(powSize - 2))));
+    alignas(16) int at[4];
+    _mm_store_si128(reinterpret_cast<__m128i*>(at), i);
+    alignas(16) float a[4], b[4];
+    for (int k = 0; k < 4; ++k)
+    {
+      a[k] = powTable[at[k]];
+      b[k] = powTable[at[k] + 1];
+    }
+    const __m128 lo = _mm_load_ps(a);
+    const __m128 f = _mm_sub_ps(c, _mm_cvtepi32_ps(i));
+    return _mm_add_ps(lo, _mm_mul_ps(_mm_sub_ps(_mm_load_ps(b), lo), f));
+  }
+#endif
+};
+
+} // namespace detail
+} // namespace slitlight
+
+#endif
