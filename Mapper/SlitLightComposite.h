@@ -478,13 +478,13 @@ struct Entries
 };
 
 /// Lit samples of a plane's view rays waiting for their Phong weights, in
-/// the order they were met: Shader::Phong4 shades them four at a time.
+/// the order they were met: Shader::PhongN shades them four at a time.
 template <typename Acc>
 struct LitBatch
 {
   static constexpr int Size = 16; // (a multiple of 4)
   vec4a g[Size];                  // index gradients (0 where unlit)
-  float u[Size], t[Size];         // positions in the plane (positional light)
+  float u[Size] = {}, t[Size] = {}; // positions in the plane (positional light only)
   float incident[Size];
   int idx[Size], ray[Size]; // table entries, view rays
   Acc T[Size];              // each view ray's transmittance in front of the sample
@@ -529,8 +529,11 @@ struct Emitter
     }
     const int k = b.n++;
     b.g[k] = incident > 0.0f ? look.Gradient(c) : vec4a(0.0f);
-    b.u[k] = u;
-    b.t[k] = t;
+    if (Positional)
+    {
+      b.u[k] = u;
+      b.t[k] = t;
+    }
     b.incident[k] = incident;
     b.idx[k] = idx;
     b.ray[k] = ray;
@@ -556,10 +559,7 @@ struct Emitter
       b.u[k] = b.t[k] = 0.0f;
     }
     alignas(16) float wx[LitBatch<Acc>::Size], wy[LitBatch<Acc>::Size];
-    for (int k = 0; k < b.n; k += 4)
-    {
-      shader.Phong4(b.g + k, b.u + k, b.t + k, wx + k, wy + k);
-    }
+    shader.PhongN(b.g, b.u, b.t, (b.n + 3) / 4 * 4, wx, wy);
     for (int k = 0; k < b.n; ++k)
     {
       this->Emit(rays[b.ray[k]], b.T[k], b.idx[k], b.incident[k], glm::vec2(wx[k], wy[k]));

@@ -1,6 +1,6 @@
 // SlitLightShader.h: the reflection of the slit light (section 3.2,
 // equations 4-7): Phong with gradient normals, two-sided, ambient 0, for
-// one sample (Phong) or four at once (Phong4: the same operations lane by
+// one sample (Phong) or four at once (PhongN: the same operations lane by
 // lane, so the same bits). Included by SlitLightComposite.h.
 #ifndef SlitLightShader_h
 #define SlitLightShader_h
@@ -68,66 +68,78 @@ struct Shader
     return w;
   }
 
-  /// Phong for the four samples g[0..3] at (u[k], t[k]): the diffuse
-  /// weights into wx[0..3], the specular ones into wy[0..3]. The shaded
-  /// samples of a plane are a third of its time; four lanes cost about what
-  /// one did.
-  SLITLIGHT_INLINE void Phong4(const vec4a* g, const float* u, const float* t, float* wx, float* wy) const
+  /// Phong for the samples g[0..n) at (u[k], t[k]), n a multiple of 4: the
+  /// diffuse weights into wx, the specular ones into wy. Four lanes cost
+  /// about what one sample did (the shaded samples were a third of a
+  /// plane's time).
+  void PhongN(const vec4a* g, const float* u, const float* t, int n, float* wx, float* wy) const
   {
 #if SLITLIGHT_SSE2
     // (std::max(a, b) is _mm_max_ps(b, a): both give a for NaN)
-    __m128 gx = Load(g[0]), gy = Load(g[1]), gz = Load(g[2]), gw = Load(g[3]);
-    _MM_TRANSPOSE4_PS(gx, gy, gz, gw); // lane k: sample k
-    const __m128 zero = _mm_setzero_ps();
-    __m128 v[3];
+    const __m128 zero = _mm_setzero_ps(), minus0 = _mm_set1_ps(-0.0f);
+    __m128 m[3][3]; // m[c][r]: toView[c][r] in every lane (loaded once: wx may alias them)
     for (int c = 0; c < 3; ++c)
     {
-      v[c] = _mm_add_ps(_mm_add_ps(_mm_mul_ps(_mm_set1_ps(toView[0][c]), gx),
-                          _mm_mul_ps(_mm_set1_ps(toView[1][c]), gy)),
-        _mm_mul_ps(_mm_set1_ps(toView[2][c]), gz));
+      for (int r = 0; r < 3; ++r)
+      {
+        m[c][r] = _mm_set1_ps(toView[c][r]);
+      }
     }
-    const __m128 len2 =
-      _mm_add_ps(_mm_add_ps(_mm_mul_ps(v[0], v[0]), _mm_mul_ps(v[1], v[1])), _mm_mul_ps(v[2], v[2]));
-    const __m128 surface = _mm_cmpgt_ps(len2, _mm_set1_ps(1e-24f)); // else no reflection
-    const __m128 inv = _mm_div_ps(_mm_set1_ps(1.0f), _mm_sqrt_ps(len2));
-    __m128 n[3];
-    for (int c = 0; c < 3; ++c)
+    const __m128 lightLanes[3] = { _mm_set1_ps(lightDir.x), _mm_set1_ps(lightDir.y),
+      _mm_set1_ps(lightDir.z) };
+    const __m128 slitU = _mm_set1_ps(lightPos.x), slitT = _mm_set1_ps(lightPos.y);
+    const Pow4Table pow4 = this->MakePow4();
+    for (int k = 0; k < n; k += 4)
     {
-      n[c] = _mm_mul_ps(v[c], inv);
-    }
-    // Two-sided: flip the normals whose t component is positive.
-    const __m128 flip = _mm_and_ps(_mm_cmpgt_ps(n[1], zero), _mm_set1_ps(-0.0f));
-    for (int c = 0; c < 3; ++c)
-    {
-      n[c] = _mm_xor_ps(n[c], flip);
-    }
-    __m128 l[3] = { _mm_set1_ps(lightDir.x), _mm_set1_ps(lightDir.y), _mm_set1_ps(lightDir.z) };
-    if (Positional)
-    {
-      const __m128 tx = _mm_sub_ps(_mm_set1_ps(lightPos.x), _mm_loadu_ps(u));
-      const __m128 ty = _mm_sub_ps(_mm_set1_ps(lightPos.y), _mm_loadu_ps(t));
-      const __m128 d = _mm_sqrt_ps(_mm_add_ps(_mm_mul_ps(tx, tx), _mm_mul_ps(ty, ty)));
-      const __m128 away = _mm_cmpgt_ps(d, zero);
-      l[0] = _mm_and_ps(away, _mm_div_ps(tx, d));
-      l[1] = Select(away, _mm_div_ps(ty, d), _mm_set1_ps(-1.0f));
-      l[2] = zero;
-    }
-    const __m128 ndotl =
-      _mm_add_ps(_mm_add_ps(_mm_mul_ps(n[0], l[0]), _mm_mul_ps(n[1], l[1])), _mm_mul_ps(n[2], l[2]));
-    _mm_storeu_ps(wx, _mm_and_ps(surface, _mm_max_ps(zero, ndotl)));
-    if (H == Shading::Phong)
-    {
-      const __m128 rv = _mm_xor_ps(
-        _mm_sub_ps(_mm_mul_ps(_mm_add_ps(ndotl, ndotl), n[1]), l[1]), _mm_set1_ps(-0.0f));
-      // (no surface: 0, so that the table index stays in range)
-      _mm_storeu_ps(wy, _mm_and_ps(surface, this->Pow4(_mm_and_ps(surface, _mm_max_ps(zero, rv)))));
-    }
-    else
-    {
-      _mm_storeu_ps(wy, zero);
+      __m128 gx = Load(g[k]), gy = Load(g[k + 1]), gz = Load(g[k + 2]), gw = Load(g[k + 3]);
+      _MM_TRANSPOSE4_PS(gx, gy, gz, gw); // lane j: sample k + j
+      __m128 v[3];
+      for (int r = 0; r < 3; ++r)
+      {
+        v[r] = _mm_add_ps(_mm_add_ps(_mm_mul_ps(m[0][r], gx), _mm_mul_ps(m[1][r], gy)), _mm_mul_ps(m[2][r], gz));
+      }
+      const __m128 len2 =
+        _mm_add_ps(_mm_add_ps(_mm_mul_ps(v[0], v[0]), _mm_mul_ps(v[1], v[1])), _mm_mul_ps(v[2], v[2]));
+      const __m128 surface = _mm_cmpgt_ps(len2, _mm_set1_ps(1e-24f)); // else no reflection
+      const __m128 inv = _mm_div_ps(_mm_set1_ps(1.0f), _mm_sqrt_ps(len2));
+      __m128 nv[3];
+      for (int r = 0; r < 3; ++r)
+      {
+        nv[r] = _mm_mul_ps(v[r], inv);
+      }
+      // Two-sided: flip the normals whose t component is positive.
+      const __m128 flip = _mm_and_ps(_mm_cmpgt_ps(nv[1], zero), minus0);
+      for (int r = 0; r < 3; ++r)
+      {
+        nv[r] = _mm_xor_ps(nv[r], flip);
+      }
+      __m128 l[3] = { lightLanes[0], lightLanes[1], lightLanes[2] };
+      if (Positional)
+      {
+        const __m128 tx = _mm_sub_ps(slitU, _mm_loadu_ps(u + k));
+        const __m128 ty = _mm_sub_ps(slitT, _mm_loadu_ps(t + k));
+        const __m128 d = _mm_sqrt_ps(_mm_add_ps(_mm_mul_ps(tx, tx), _mm_mul_ps(ty, ty)));
+        const __m128 away = _mm_cmpgt_ps(d, zero);
+        l[0] = _mm_and_ps(away, _mm_div_ps(tx, d));
+        l[1] = Select(away, _mm_div_ps(ty, d), _mm_set1_ps(-1.0f));
+        l[2] = zero;
+      }
+      const __m128 ndotl =
+        _mm_add_ps(_mm_add_ps(_mm_mul_ps(nv[0], l[0]), _mm_mul_ps(nv[1], l[1])), _mm_mul_ps(nv[2], l[2]));
+      _mm_storeu_ps(wx + k, _mm_and_ps(surface, _mm_max_ps(zero, ndotl)));
+      if (H == Shading::Phong)
+      {
+        const __m128 rv = _mm_xor_ps(_mm_sub_ps(_mm_mul_ps(_mm_add_ps(ndotl, ndotl), nv[1]), l[1]), minus0);
+        // (no surface: 0, so that the table index stays in range)
+        _mm_storeu_ps(wy + k, _mm_and_ps(surface, this->Pow4(pow4, _mm_and_ps(surface, _mm_max_ps(zero, rv)))));
+      }
+      else
+      {
+        _mm_storeu_ps(wy + k, zero);
+      }
     }
 #else
-    for (int k = 0; k < 4; ++k)
+    for (int k = 0; k < n; ++k)
     {
       const glm::vec2 w = this->Phong(g[k], u[k], t[k]);
       wx[k] = w.x;
@@ -145,9 +157,19 @@ struct Shader
     return _mm_or_ps(_mm_and_ps(mask, a), _mm_andnot_ps(mask, b));
   }
 
+  /// The power table's constants in every lane.
+  struct Pow4Table
+  {
+    __m128 last, lastCell; // powSize - 1, powSize - 2
+  };
+  Pow4Table MakePow4() const
+  {
+    return { _mm_set1_ps(static_cast<float>(powSize - 1)), _mm_set1_ps(static_cast<float>(powSize - 2)) };
+  }
+
   /// Pow of four values >= 0 (as Pow: min(int(c), size - 2) is
   /// int(min(c, size - 2)) for c >= 0).
-  SLITLIGHT_INLINE __m128 Pow4(__m128 x) const
+  SLITLIGHT_INLINE __m128 Pow4(const Pow4Table& p4, __m128 x) const
   {
     alignas(16) float in[4], out[4];
     if (!powTable)
@@ -159,8 +181,8 @@ struct Shader
       }
       return _mm_load_ps(out);
     }
-    const __m128 c = _mm_mul_ps(x, _mm_set1_ps(static_cast<float>(powSize - 1)));
-    const __m128i i = _mm_cvttps_epi32(_mm_min_ps(c, _mm_set1_ps(static_cast<float>(powSize - 2))));
+    const __m128 c = _mm_mul_ps(x, p4.last);
+    const __m128i i = _mm_cvttps_epi32(_mm_min_ps(c, p4.lastCell));
     alignas(16) int at[4];
     _mm_store_si128(reinterpret_cast<__m128i*>(at), i);
     alignas(16) float a[4], b[4];
