@@ -470,6 +470,17 @@ def still_note(bench, label, fixed):
 # --- sections ---------------------------------------------------------------------
 
 
+def sweep(args):
+    """The speed and threads sections' azimuths: the sweep, args.sweeps times over."""
+    return list(args.azimuths) * args.sweeps
+
+
+def sweeps_text(args):
+    if args.sweeps == 1:
+        return "one sweep"
+    return f"the sweep run {args.sweeps} times, medians over all its frames but the first"
+
+
 def section_speed(b):
     """Slit-light against fixed-point, per scene and orientation."""
     from slitlight import scenes
@@ -487,7 +498,7 @@ def section_speed(b):
             view = "perpendicular to Z" if elevation == 0 else "oblique"
             label = f"{spec['name']}, elevation {elevation:g}"
             sl, rep, fp, direct = [], [], [], []
-            for az in args.azimuths:
+            for az in sweep(args):
                 b.look(image, az, elevation, up)
                 t_sl, d = slit.render()
                 sl.append(t_sl)
@@ -536,7 +547,8 @@ def section_speed(b):
               ("fixed-point median (s/frame)", ":"), ("fixed-point / slit-light", ":"), ("target", ":"),
               ("met", ""), ("same-view IoU", ":")]
     notes = [
-        f"Image {args.size[0]}x{args.size[1]}, azimuths {fmt_list(args.azimuths)} degrees about the slice axis; "
+        f"Image {args.size[0]}x{args.size[1]}, azimuths {fmt_list(args.azimuths)} degrees about the slice axis "
+        f"({sweeps_text(args)}); "
         f"slit-light preset {args.preset}, shadows and shading on, headlight; fixed-point shading on, "
         "ImageSampleDistance 1, SampleDistance 1 (still renders). Medians leave out the first frame of each "
         "orientation (the first at elevation 0 includes both mappers' preprocessing; at other elevations the "
@@ -567,7 +579,7 @@ def section_threads(b):
                      "extra threads competed with other processes, so the speed-up is understated.")
     for elevation in args.elevations:
         times = {n: [] for n in counts}
-        for az in args.azimuths:
+        for az in sweep(args):
             b.look(image, az, elevation, up)
             msg = []
             for n, s in runs:
@@ -592,8 +604,10 @@ def section_threads(b):
         notes.append(f"The target (>= {THREAD_TARGET:g}x at {THREAD_TARGET_AT} threads over 1) needs thread "
                      f"counts 1 and {THREAD_TARGET_AT} (this machine has {usable_cores()} usable cores).")
     notes.insert(0, f"SetNumberOfThreads(n) on one mapper per count, frames interleaved; image "
-                    f"{args.size[0]}x{args.size[1]}, azimuths {fmt_list(args.azimuths)}, preset {args.preset}, "
-                    "shadows and shading on. Elevations other than 0 include the (threaded) reslice in every frame.")
+                    f"{args.size[0]}x{args.size[1]}, azimuths {fmt_list(args.azimuths)} ({sweeps_text(args)}), "
+                    f"preset {args.preset}, shadows and shading on. At elevations other than 0 the presets sample "
+                    "the tilted planes in place (with ResliceObliqueViews on, every frame would include the "
+                    "threaded reslice).")
     header = [("scene", ""), ("elevation", ":"), ("threads", ":"), ("first frame (s)", ":"),
               ("median (s/frame)", ":"), ("speed-up vs 1 thread", ":"), ("target", ":"), ("met", "")]
     b.add("threads: slit-light thread scaling", md_table(header, rows), notes)
@@ -744,6 +758,9 @@ def main(argv=None):
     p.add_argument("--azimuths", type=parse_numbers, default=None,
                    help="degrees about the slice axis, START:STOP:STEP (stop included) or a list "
                         "(default 0:10:2; --quick 0,2)")
+    p.add_argument("--sweeps", type=int, default=None,
+                   help="times the azimuth sweep is run in the speed and threads sections, for steadier medians "
+                        "on a noisy machine (default 3; --quick 1)")
     p.add_argument("--elevations", type=parse_numbers, default=parse_numbers("0,30"),
                    help="camera elevations in degrees for speed and threads (default 0,30; 0 = no resampling)")
     p.add_argument("--threads", type=int, default=0,
@@ -767,6 +784,10 @@ def main(argv=None):
         args.size = (128, 128) if args.quick else (512, 512)
     if args.azimuths is None:
         args.azimuths = [0.0, 2.0] if args.quick else parse_numbers("0:10:2")
+    if args.sweeps is None:
+        args.sweeps = 1 if args.quick else 3
+    if args.sweeps < 1:
+        p.error("--sweeps must be >= 1")
     if args.phantom_size is None:
         args.phantom_size = 64 if args.quick else 256
     if args.voxel_sizes is None:
