@@ -6,6 +6,17 @@ target_link_libraries(TestSlitLightScenes PRIVATE
 vtk_module_autoinit(TARGETS TestSlitLightScenes MODULES
   VTK::RenderingOpenGL2 VTK::RenderingVolumeOpenGL2 VTK::InteractionStyle)
 
+# The kernel's four-lane reflection against its one-sample form (no VTK
+# rendering: the kernel headers alone, built as the module builds them).
+add_executable(TestSlitLightShader TestSlitLightShader.cxx)
+target_link_libraries(TestSlitLightShader PRIVATE SlitLight::vtkSlitLight glm::glm)
+target_include_directories(TestSlitLightShader PRIVATE "${CMAKE_SOURCE_DIR}/Mapper")
+target_compile_definitions(TestSlitLightShader PRIVATE GLM_FORCE_INTRINSICS)
+add_test(NAME Cxx.Shader COMMAND TestSlitLightShader)
+if (SLITLIGHT_SANITIZE)
+  set_tests_properties(Cxx.Shader PROPERTIES ENVIRONMENT "${SLITLIGHT_SANITIZER_ENV}")
+endif ()
+
 set(slitlight_scenes phantom cthead_soft_front cthead_soft_side cthead_bone_front cthead_bone_side)
 foreach (scene IN LISTS slitlight_scenes)
   add_test(NAME "Cxx.Scene.${scene}"
