@@ -369,9 +369,30 @@ struct SliceLookup
         SLITLIGHT_PREFETCH(g0 + 3 * at);
         SLITLIGHT_PREFETCH(g0 + 3 * (at + dj));
       }
+      if (S == Sampling::OnSlice && next != 0)
+      {
+        // The next plane's rays pass nearly the same cells a slice on.
+        const std::ptrdiff_t n = next + static_cast<std::ptrdiff_t>(c.at);
+        SLITLIGHT_PREFETCH(d0 + n);
+        SLITLIGHT_PREFETCH(d0 + n + dj);
+        if (g0)
+        {
+          SLITLIGHT_PREFETCH(g0 + 3 * n);
+          SLITLIGHT_PREFETCH(g0 + 3 * (n + dj));
+        }
+      }
     }
   }
   std::ptrdiff_t ahead = 0; // two steps in voxels, rounded
+  std::ptrdiff_t next = 0;  // voxels to the next plane's slice (0: none)
+
+  /// The next plane's slice: a slice further along the rows' z step.
+  void SetNext(double rowStepZ)
+  {
+    const int k = static_cast<int>((d0 - vol->density) / static_cast<std::ptrdiff_t>(slice));
+    const int kNext = k + (rowStepZ > 0.0 ? 1 : -1);
+    next = kNext >= 0 && kNext < nz ? (kNext - k) * static_cast<std::ptrdiff_t>(slice) : 0;
+  }
 
   /// The view rays' step (index units per sample) for the skips: its reciprocal.
   void SetStep(const glm::vec3& d)
@@ -697,6 +718,7 @@ void Renderer::Composite(const detail::Plane& plane, const CompositePlane& cp, S
   detail::SliceLookup<S> look;
   look.SetUp(plane);
   look.SetStep(glm::vec3(view.depthStep * view.dt));
+  look.SetNext(view.rowStep.z);
   if (I == Incident::Swept) // (the rest is left out at compile time)
   {
     this->General<S, H, Positional, Acc>(plane, cp, look, s);
