@@ -361,37 +361,35 @@ struct SliceLookup
   {
     if (S != Sampling::Free)
     {
-      const size_t at = c.at + ahead;
-      SLITLIGHT_PREFETCH(d0 + at);
-      SLITLIGHT_PREFETCH(d0 + at + dj);
-      if (g0)
-      {
-        SLITLIGHT_PREFETCH(g0 + 3 * at);
-        SLITLIGHT_PREFETCH(g0 + 3 * (at + dj));
-      }
+      this->PrefetchCell(static_cast<std::ptrdiff_t>(c.at) + ahead);
       if (S == Sampling::OnSlice && next != 0)
       {
         // The next plane's rays pass nearly the same cells a slice on.
-        const std::ptrdiff_t n = next + static_cast<std::ptrdiff_t>(c.at);
-        SLITLIGHT_PREFETCH(d0 + n);
-        SLITLIGHT_PREFETCH(d0 + n + dj);
-        if (g0)
-        {
-          SLITLIGHT_PREFETCH(g0 + 3 * n);
-          SLITLIGHT_PREFETCH(g0 + 3 * (n + dj));
-        }
+        this->PrefetchCell(static_cast<std::ptrdiff_t>(c.at) + next);
       }
     }
   }
   std::ptrdiff_t ahead = 0; // two steps in voxels, rounded
   std::ptrdiff_t next = 0;  // voxels to the next plane's slice (0: none)
 
-  /// The next plane's slice: a slice further along the rows' z step.
-  void SetNext(double rowStepZ)
+  /// The density and gradient rows of the cell whose first voxel is `at`
+  /// voxels past d0.
+  SLITLIGHT_INLINE void PrefetchCell(std::ptrdiff_t at) const
   {
-    const int k = static_cast<int>((d0 - vol->density) / static_cast<std::ptrdiff_t>(slice));
-    const int kNext = k + (rowStepZ > 0.0 ? 1 : -1);
-    next = kNext >= 0 && kNext < nz ? (kNext - k) * static_cast<std::ptrdiff_t>(slice) : 0;
+    SLITLIGHT_PREFETCH(d0 + at);
+    SLITLIGHT_PREFETCH(d0 + at + dj);
+    if (g0)
+    {
+      SLITLIGHT_PREFETCH(g0 + 3 * at);
+      SLITLIGHT_PREFETCH(g0 + 3 * (at + dj));
+    }
+  }
+
+  /// The next plane's slice, one on from slice k along the rows' z step.
+  void SetNext(int k, double rowStepZ)
+  {
+    const int step = rowStepZ > 0.0 ? 1 : -1;
+    next = k + step >= 0 && k + step < nz ? step * static_cast<std::ptrdiff_t>(slice) : 0;
   }
 
   /// The view rays' step (index units per sample) for the skips: its reciprocal.
@@ -522,22 +520,9 @@ struct Emitter
   const float* viewAlpha = nullptr;
   const SampleLight* sampleLight = nullptr;
 
-  template <typename Acc, typename Look>
-  SLITLIGHT_INLINE void Add(ViewRay<Acc>& ray, int idx, float incident, const Look& look,
-    const typename Look::Cell& c, float u, float t) const
-  {
-    glm::vec2 w(0.0f);
-    if (H != Shading::Off && incident > 0.0f)
-    {
-      w = shader.Phong(look.Gradient(c), u, t);
-    }
-    this->Emit(ray, ray.T, idx, incident, w);
-    ray.T *= Acc(1) - viewAlpha[idx];
-  }
-
-  /// Add, with the reflection worked out later (Flush) for shading on:
-  /// the view ray's transmittance is updated now, so that termination
-  /// sees it at once.
+  /// Adds the sample to view ray `ray`, its reflection (shading on)
+  /// worked out later in Flush; the view ray's transmittance is updated
+  /// now, so that termination sees it at once.
   template <typename Acc, typename Look>
   SLITLIGHT_INLINE void Defer(LitBatch<Acc>& b, std::vector<ViewRay<Acc>>& rays, int ray, int idx,
     float incident, const Look& look, const typename Look::Cell& c, float u, float t) const
@@ -545,7 +530,8 @@ struct Emitter
     ViewRay<Acc>& r = rays[ray];
     if (H == Shading::Off)
     {
-      this->Add(r, idx, incident, look, c, u, t);
+      this->Emit(r, r.T, idx, incident, glm::vec2(0.0f));
+      r.T *= Acc(1) - viewAlpha[idx];
       return;
     }
     const int k = b.n++;
@@ -718,7 +704,7 @@ void Renderer::Composite(const detail::Plane& plane, const CompositePlane& cp, S
   detail::SliceLookup<S> look;
   look.SetUp(plane);
   look.SetStep(glm::vec3(view.depthStep * view.dt));
-  look.SetNext(view.rowStep.z);
+  look.SetNext(plane.k0, view.rowStep.z);
   if (I == Incident::Swept) // (the rest is left out at compile time)
   {
     this->General<S, H, Positional, Acc>(plane, cp, look, s);

@@ -177,7 +177,7 @@ struct Shader
       _mm_store_ps(in, x);
       for (int k = 0; k < 4; ++k)
       {
-        out[k] = std::pow(in[k], power);
+        out[k] = this->Pow(in[k]);
       }
       return _mm_load_ps(out);
     }
