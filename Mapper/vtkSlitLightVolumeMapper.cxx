@@ -207,183 +207,264 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImageOrError(
   }
 }
 
+/// What one render works out, stage by stage (RenderImage).
+struct vtkSlitLightVolumeMapper::FrameState
+{
+  vtkRenderer* ren = nullptr;
+  vtkVolume* vol = nullptr;
+  const float* depth = nullptr; // the depth buffer at the renderer's pixels, or null
+  vtkImageData* input = nullptr;
+  vtkVolumeProperty* property = nullptr;
+  vtkDataArray* scalars = nullptr;
+  int component = 0;
+  int sampleDims[3] = { 0, 0, 0 };
+  bool cells = false;
+  int width = 0, height = 0; // the renderer's size in pixels
+  slitlight::Blend blend = slitlight::Blend::Composite;
+  double window[2] = { 0.0, 0.0 };
+  bool shade = false;
+  vtkCamera* cam = nullptr;
+  vtkNew<vtkCamera> parallel; // the parallel view that orients the slice planes
+  bool perspective = false;
+  vtkNew<vtkMatrix4x4> sampleToPhysical, indexToWorld;
+  double minSpacing = 1.0, step = 1.0, imageStep = 1.0;
+  slitlight::ImageFrame pixels, frame;
+  slitlight::ImageGrid grid;
+  vtkLight* light = nullptr; // the slit light (null: a headlight)
+  bool farLight = false;     // a positional light taken as directional
+  glm::dvec3 farTravel{ 0.0 };
+  slitlight::Renderer kernel;
+  slitlight::View view;
+  bool tilted = false;
+  slitlight::Prepared* volume = nullptr; // the source or its reslice
+  slitlight::Volume kv;
+};
+
 vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
   vtkRenderer* ren, vtkVolume* vol, const float* depth)
 {
+  // The stages of vtkFixedPointVolumeRayCastMapper::Render, each false on an
+  // error it has reported.
   vtkNew<vtkTimerLog> timer;
   timer->StartTimer();
-  if (!ren || !vol)
+  FrameState f;
+  f.ren = ren;
+  f.vol = vol;
+  f.depth = depth;
+  if (!this->PerImageInitialization(f) || !this->PerVolumeInitialization(f) ||
+    !this->PerSubVolumeInitialization(f))
+  {
+    return nullptr;
+  }
+  this->RenderSubVolume(f);
+  timer->StopTimer();
+  this->LastRenderTime = timer->GetElapsedTime();
+  return this->Image;
+}
+
+bool vtkSlitLightVolumeMapper::PerImageInitialization(FrameState& f)
+{
+  return this->CheckInput(f) && this->SelectBlend(f) && this->SelectWindow(f) &&
+    this->UpdateDensities(f) && this->SetUpCamera(f);
+}
+
+bool vtkSlitLightVolumeMapper::CheckInput(FrameState& f)
+{
+  if (!f.ren || !f.vol)
   {
     vtkErrorMacro("RenderToImage needs a renderer and a volume.");
-    return nullptr;
+    return false;
   }
   if (this->GetNumberOfInputConnections(0) < 1 || !this->GetInputAlgorithm())
   {
     vtkErrorMacro("No input: connect a vtkImageData to the mapper.");
-    return nullptr;
+    return false;
   }
   this->GetInputAlgorithm()->Update();
-  vtkImageData* input = vtkImageData::SafeDownCast(this->GetInput());
-  if (!input)
+  f.input = vtkImageData::SafeDownCast(this->GetInput());
+  if (!f.input)
   {
     vtkDataSet* ds = this->GetInput();
     vtkErrorMacro("The input must be a vtkImageData, not "
       << (ds ? ds->GetClassName() : "nothing") << ".");
-    return nullptr;
+    return false;
   }
   int dims[3];
-  input->GetDimensions(dims);
+  f.input->GetDimensions(dims);
   if (static_cast<double>(dims[0]) * dims[1] * dims[2] > kMaxPoints)
   {
     vtkErrorMacro("The input's dimensions " << dims[0] << " x " << dims[1] << " x " << dims[2]
                                             << " are too large to address.");
-    return nullptr;
+    return false;
   }
-  if (dims[0] < 1 || dims[1] < 1 || dims[2] < 1 || input->GetNumberOfPoints() < 1)
+  if (dims[0] < 1 || dims[1] < 1 || dims[2] < 1 || f.input->GetNumberOfPoints() < 1)
   {
     vtkErrorMacro("The input image is empty.");
-    return nullptr;
+    return false;
   }
-  int component = 0;
-  int sampleDims[3];
-  bool cells = false;
-  vtkDataArray* scalars = this->SelectScalars(input, vol->GetProperty(), component, sampleDims, cells);
-  if (!scalars)
+  f.property = f.vol->GetProperty();
+  f.scalars = this->SelectScalars(f.input, f.property, f.component, f.sampleDims, f.cells);
+  if (!f.scalars)
   {
-    return nullptr;
+    return false;
   }
   // The renderer's size in pixels, as VTK computes it (window size x viewport).
-  const int* renSize = ren->GetVTKWindow() ? ren->GetSize() : nullptr;
-  const int width = renSize ? renSize[0] : 0;
-  const int height = renSize ? renSize[1] : 0;
-  if (width < 1 || height < 1)
+  const int* renSize = f.ren->GetVTKWindow() ? f.ren->GetSize() : nullptr;
+  f.width = renSize ? renSize[0] : 0;
+  f.height = renSize ? renSize[1] : 0;
+  if (f.width < 1 || f.height < 1)
   {
     vtkErrorMacro("The renderer has no size: set the render window's size.");
-    return nullptr;
+    return false;
   }
-  vtkVolumeProperty* property = vol->GetProperty();
-  slitlight::Blend blend;
+  f.shade = f.property->GetShade(0) != 0;
+  return true;
+}
+
+bool vtkSlitLightVolumeMapper::SelectBlend(FrameState& f)
+{
   switch (this->BlendMode)
   {
     case vtkVolumeMapper::COMPOSITE_BLEND:
-      blend = slitlight::Blend::Composite;
-      break;
+      f.blend = slitlight::Blend::Composite;
+      return true;
     case vtkVolumeMapper::MAXIMUM_INTENSITY_BLEND:
-      blend = slitlight::Blend::Maximum;
-      break;
+      f.blend = slitlight::Blend::Maximum;
+      return true;
     case vtkVolumeMapper::MINIMUM_INTENSITY_BLEND:
-      blend = slitlight::Blend::Minimum;
-      break;
+      f.blend = slitlight::Blend::Minimum;
+      return true;
     case vtkVolumeMapper::AVERAGE_INTENSITY_BLEND:
-      blend = slitlight::Blend::Average;
-      break;
+      f.blend = slitlight::Blend::Average;
+      return true;
     case vtkVolumeMapper::ADDITIVE_BLEND:
-      blend = slitlight::Blend::Additive;
-      break;
+      f.blend = slitlight::Blend::Additive;
+      return true;
     default:
       vtkErrorMacro("Blend mode " << this->BlendMode
                                   << " is not supported: use composite (0), maximum (1), minimum (2), "
                                      "average (3) or additive (4).");
-      return nullptr;
+      return false;
   }
+}
 
+bool vtkSlitLightVolumeMapper::SelectWindow(FrameState& f)
+{
   // Section 3.1: densities mapped linearly onto [0, 1] over the window.
-  double window[2] = { this->DensityWindow[0], this->DensityWindow[1] };
-  if (!std::isfinite(window[0]) || !std::isfinite(window[1]))
+  f.window[0] = this->DensityWindow[0];
+  f.window[1] = this->DensityWindow[1];
+  if (!std::isfinite(f.window[0]) || !std::isfinite(f.window[1]))
   {
-    vtkErrorMacro("The density window (" << window[0] << ", " << window[1] << ") is not finite.");
-    return nullptr;
+    vtkErrorMacro("The density window (" << f.window[0] << ", " << f.window[1] << ") is not finite.");
+    return false;
   }
-  if (!(window[1] > window[0]))
+  if (!(f.window[1] > f.window[0]))
   {
     // NaN and Inf voxels count as the window's minimum: the window is the finite range.
-    scalars->GetFiniteRange(window, component);
-    if (!(window[0] <= window[1]))
+    f.scalars->GetFiniteRange(f.window, f.component);
+    if (!(f.window[0] <= f.window[1]))
     {
       vtkErrorMacro("The scalars have no finite value (their range is NaN): set a density window.");
-      return nullptr;
+      return false;
     }
   }
+  return true;
+}
+
+bool vtkSlitLightVolumeMapper::UpdateDensities(FrameState& f)
+{
+  // The normalized densities are kept while the scalars, the component and
+  // the window stand.
   Internals& impl = *this->Impl;
-  const bool shade = property->GetShade(0) != 0;
-  if (impl.scalarsUsed != scalars || impl.componentUsed != component || impl.windowUsed[0] != window[0] ||
-    impl.windowUsed[1] != window[1] || impl.source.builtFrom < scalars->GetMTime() ||
-    impl.source.builtFrom < input->GetMTime())
+  vtkDataArray* scalars = f.scalars;
+  if (impl.scalarsUsed == scalars && impl.componentUsed == f.component &&
+    impl.windowUsed[0] == f.window[0] && impl.windowUsed[1] == f.window[1] &&
+    impl.source.builtFrom >= scalars->GetMTime() && impl.source.builtFrom >= f.input->GetMTime())
   {
-    switch (scalars->GetDataType())
-    {
-      vtkTemplateMacro(
-        Normalize<VTK_TT>(scalars, component, window, this->NumberOfThreads, impl.source.density));
-      default:
-        vtkErrorMacro("Unsupported scalar type " << scalars->GetDataTypeAsString() << ".");
-        return nullptr;
-    }
-    impl.source.gradient.clear();
-    ++impl.source.generation;
-    std::copy(sampleDims, sampleDims + 3, impl.source.dims);
-    impl.source.builtFrom = std::max(scalars->GetMTime(), input->GetMTime());
-    impl.scalarsUsed = scalars;
-    impl.componentUsed = component;
-    impl.windowUsed[0] = window[0];
-    impl.windowUsed[1] = window[1];
-    impl.reslicedFrom = 0;
+    return true;
   }
-
-  // The camera. A perspective camera is rendered exactly, in every blend
-  // mode (each row's rays fan out from the eye, SlitLightPerspective.h);
-  // `parallel` is the parallel view of the same height at the focal point,
-  // which decides the slice planes' orientation.
-  vtkCamera* cam = ren->GetActiveCamera();
-  vtkNew<vtkCamera> parallel;
-  parallel->DeepCopy(cam);
-  if (!cam->GetParallelProjection())
+  switch (scalars->GetDataType())
   {
-    parallel->SetParallelProjection(1);
-    parallel->SetParallelScale(
-      cam->GetDistance() * std::tan(vtkMath::RadiansFromDegrees(cam->GetViewAngle()) / 2.0));
+    vtkTemplateMacro(
+      Normalize<VTK_TT>(scalars, f.component, f.window, this->NumberOfThreads, impl.source.density));
+    default:
+      vtkErrorMacro("Unsupported scalar type " << scalars->GetDataTypeAsString() << ".");
+      return false;
   }
+  impl.source.gradient.clear();
+  ++impl.source.generation;
+  std::copy(f.sampleDims, f.sampleDims + 3, impl.source.dims);
+  impl.source.builtFrom = std::max(scalars->GetMTime(), f.input->GetMTime());
+  impl.scalarsUsed = scalars;
+  impl.componentUsed = f.component;
+  impl.windowUsed[0] = f.window[0];
+  impl.windowUsed[1] = f.window[1];
+  impl.reslicedFrom = 0;
+  return true;
+}
 
-  // Sample index -> physical: the image's origin, spacing and direction.
-  vtkNew<vtkMatrix4x4> sampleToPhysical;
-  sampleToPhysical->DeepCopy(input->GetIndexToPhysicalMatrix());
-  if (cells)
+bool vtkSlitLightVolumeMapper::SetUpCamera(FrameState& f)
+{
+  // A perspective camera is rendered exactly, in every blend mode (each
+  // row's rays fan out from the eye, SlitLightPerspective.h); `parallel` is
+  // the parallel view of the same height at the focal point, which decides
+  // the slice planes' orientation.
+  f.cam = f.ren->GetActiveCamera();
+  f.perspective = !f.cam->GetParallelProjection();
+  f.parallel->DeepCopy(f.cam);
+  if (f.perspective)
   {
-    // Cell scalars are samples at the cell centres: half a voxel in.
-    vtkNew<vtkMatrix4x4> half;
-    for (int a = 0; a < 3; ++a)
-    {
-      half->SetElement(a, 3, dims[a] > 1 ? 0.5 : 0.0);
-    }
-    vtkMatrix4x4::Multiply4x4(sampleToPhysical, half, sampleToPhysical);
+    f.parallel->SetParallelProjection(1);
+    f.parallel->SetParallelScale(
+      f.cam->GetDistance() * std::tan(vtkMath::RadiansFromDegrees(f.cam->GetViewAngle()) / 2.0));
   }
-  // Index -> world: the volume's matrix times that.
-  vtkNew<vtkMatrix4x4> indexToWorld;
-  vtkMatrix4x4::Multiply4x4(vol->GetMatrix(), sampleToPhysical, indexToWorld);
-  std::copy(&indexToWorld->Element[0][0], &indexToWorld->Element[0][0] + 16, impl.source.indexToWorld);
-
-  double minSpacing = VTK_DOUBLE_MAX;
+  // Sample index -> physical: the image's origin, spacing and direction,
+  // applied to the structured index, which starts at the extent's start.
+  int extent[6];
+  f.input->GetExtent(extent);
+  vtkNew<vtkMatrix4x4> offset;
   for (int a = 0; a < 3; ++a)
   {
-    const double len = std::sqrt(indexToWorld->GetElement(0, a) * indexToWorld->GetElement(0, a) +
-      indexToWorld->GetElement(1, a) * indexToWorld->GetElement(1, a) +
-      indexToWorld->GetElement(2, a) * indexToWorld->GetElement(2, a));
-    if (sampleDims[a] > 1 && len > 0.0)
+    // Cell scalars are samples at the cell centres: half a voxel in.
+    const double half = f.cells && extent[2 * a + 1] > extent[2 * a] ? 0.5 : 0.0;
+    offset->SetElement(a, 3, extent[2 * a] + half);
+  }
+  vtkMatrix4x4::Multiply4x4(f.input->GetIndexToPhysicalMatrix(), offset, f.sampleToPhysical);
+  // Index -> world: the volume's matrix times that.
+  vtkMatrix4x4::Multiply4x4(f.vol->GetMatrix(), f.sampleToPhysical, f.indexToWorld);
+  Internals& impl = *this->Impl;
+  std::copy(&f.indexToWorld->Element[0][0], &f.indexToWorld->Element[0][0] + 16, impl.source.indexToWorld);
+  f.minSpacing = VTK_DOUBLE_MAX;
+  for (int a = 0; a < 3; ++a)
+  {
+    const double len = std::sqrt(f.indexToWorld->GetElement(0, a) * f.indexToWorld->GetElement(0, a) +
+      f.indexToWorld->GetElement(1, a) * f.indexToWorld->GetElement(1, a) +
+      f.indexToWorld->GetElement(2, a) * f.indexToWorld->GetElement(2, a));
+    if (f.sampleDims[a] > 1 && len > 0.0)
     {
-      minSpacing = std::min(minSpacing, len);
+      f.minSpacing = std::min(f.minSpacing, len);
     }
   }
-  if (minSpacing == VTK_DOUBLE_MAX)
+  if (f.minSpacing == VTK_DOUBLE_MAX)
   {
-    minSpacing = 1.0;
+    f.minSpacing = 1.0;
   }
-  double step = this->SampleDistance > 0.0 ? this->SampleDistance : minSpacing / this->SamplesPerVoxel;
+  this->SetUpLevelOfDetail(f);
+  f.pixels = slitlight::CameraFrame(f.parallel, f.width, f.height);
+  f.grid = slitlight::UniformGrid(f.width, f.height, f.imageStep);
+  f.frame = slitlight::GridFrame(f.pixels, f.grid);
+  return true;
+}
 
-  // Level of detail, as vtkFixedPointVolumeRayCastMapper: with
-  // AutoAdjustSampleDistances on, an interactive render (allocated time
-  // below a second) takes InteractiveSampleDistance and adapts the pixel
-  // spacing to the allocated time, and a still render is full quality;
-  // with it off, every render takes SampleDistance and ImageSampleDistance.
-  const double allocated = vol->GetAllocatedRenderTime();
+void vtkSlitLightVolumeMapper::SetUpLevelOfDetail(FrameState& f)
+{
+  // As vtkFixedPointVolumeRayCastMapper: with AutoAdjustSampleDistances on,
+  // an interactive render (allocated time below a second) takes
+  // InteractiveSampleDistance and adapts the pixel spacing to the allocated
+  // time, and a still render is full quality; with it off, every render
+  // takes SampleDistance and ImageSampleDistance.
+  double step = this->SampleDistance > 0.0 ? this->SampleDistance : f.minSpacing / this->SamplesPerVoxel;
+  const double allocated = f.vol->GetAllocatedRenderTime();
   const bool interactive = allocated < 1.0 && this->AutoAdjustSampleDistances;
   double imageStep = this->ImageSampleDistance;
   if (interactive)
@@ -409,23 +490,50 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
   this->LastInteractive = interactive;
   this->LastImageSampleDistance = imageStep;
   this->LastSampleDistance = step;
-  // The computed image's grid: every imageStep-th pixel, or (below) one
-  // plane per slice; it is resampled onto the pixels at the end.
-  const slitlight::ImageFrame pixels = slitlight::CameraFrame(parallel, width, height);
-  slitlight::ImageGrid grid = slitlight::UniformGrid(width, height, imageStep);
-  slitlight::ImageFrame frame = slitlight::GridFrame(pixels, grid);
-  // The light: the renderer's first switched-on light, or a headlight.
-  slitlight::Renderer kernel;
-  ren->UpdateLightsGeometryToFollowCamera();
-  vtkLight* light = nullptr;
+  f.step = step;
+  f.imageStep = imageStep;
+}
+
+bool vtkSlitLightVolumeMapper::PerVolumeInitialization(FrameState& f)
+{
+  this->SelectLight(f);
+  slitlight::Renderer& kernel = f.kernel;
+  kernel.opt.blend = f.blend;
+  kernel.opt.shadows = this->Shadows != 0;
+  kernel.opt.shade = f.shade;
+  kernel.opt.termination = static_cast<float>(this->TerminationThreshold);
+  kernel.opt.doubleAccumulation = this->DoubleAccumulation || this->DoublePrecision;
+  kernel.opt.exactPow = this->DoublePrecision != 0;
+  kernel.opt.lightRaySpacing = this->LightRaySpacing;
+  f.view.width = f.grid.width;
+  f.view.height = f.grid.height;
+  f.view.dt = f.step;
+  if (f.perspective)
+  {
+    kernel.view = f.view;
+    slitlight::SetUpPerspective(f.cam, static_cast<double>(f.grid.width) / f.grid.height,
+      this->Impl->source.indexToWorld, this->Impl->source.dims, f.light, kernel.view.persp);
+    if (f.farLight)
+    {
+      kernel.view.persp.positional = false;
+      kernel.view.persp.travel = f.farTravel;
+    }
+  }
+  return this->ChoosePlanes(f) && this->CheckSamplesPerRay(f);
+}
+
+void vtkSlitLightVolumeMapper::SelectLight(FrameState& f)
+{
+  // The slit light: the renderer's first switched-on light, or a headlight.
+  f.ren->UpdateLightsGeometryToFollowCamera();
   int switchedOn = 0;
-  vtkLightCollection* lights = ren->GetLights();
+  vtkLightCollection* lights = f.ren->GetLights();
   lights->InitTraversal();
   for (vtkLight* l = lights->GetNextItem(); l; l = lights->GetNextItem())
   {
     if (l->GetSwitch())
     {
-      light = light ? light : l;
+      f.light = f.light ? f.light : l;
       ++switchedOn;
     }
   }
@@ -435,7 +543,7 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
       << switchedOn - 1 << " are not used.");
     this->WarnedLights = true;
   }
-  if (property->HasGradientOpacity(0) && !property->GetDisableGradientOpacity(0) &&
+  if (f.property->HasGradientOpacity(0) && !f.property->GetDisableGradientOpacity(0) &&
     !this->WarnedGradientOpacity)
   {
     vtkWarningMacro("Gradient opacity is not supported yet: it is ignored.");
@@ -444,151 +552,176 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
   // A positional light very far away (more than 1e6 volume diagonals) is
   // the directional light from where it is: its rays are parallel to 1e-6,
   // and the diverging rays' arithmetic would lose its digits (no shadow at 1e20).
-  bool farLight = false;
-  glm::dvec3 farTravel(0.0);
-  if (light && light->GetPositional())
+  if (f.light && f.light->GetPositional())
   {
     double p[3];
-    light->GetTransformedPosition(p);
+    f.light->GetTransformedPosition(p);
     glm::dvec3 lo(VTK_DOUBLE_MAX), hi(-VTK_DOUBLE_MAX);
     for (int c = 0; c < 8; ++c)
     {
-      double idx[4] = { (c & 1) ? sampleDims[0] - 1.0 : 0.0, (c & 2) ? sampleDims[1] - 1.0 : 0.0,
-        (c & 4) ? sampleDims[2] - 1.0 : 0.0, 1.0 };
+      double idx[4] = { (c & 1) ? f.sampleDims[0] - 1.0 : 0.0, (c & 2) ? f.sampleDims[1] - 1.0 : 0.0,
+        (c & 4) ? f.sampleDims[2] - 1.0 : 0.0, 1.0 };
       double w[4];
-      indexToWorld->MultiplyPoint(idx, w);
+      f.indexToWorld->MultiplyPoint(idx, w);
       lo = glm::min(lo, glm::dvec3(w[0], w[1], w[2]));
       hi = glm::max(hi, glm::dvec3(w[0], w[1], w[2]));
     }
-    farTravel = 0.5 * (lo + hi) - glm::dvec3(p[0], p[1], p[2]);
-    farLight = glm::length(farTravel) > 1e6 * std::max(glm::length(hi - lo), minSpacing);
+    f.farTravel = 0.5 * (lo + hi) - glm::dvec3(p[0], p[1], p[2]);
+    f.farLight = glm::length(f.farTravel) > 1e6 * std::max(glm::length(hi - lo), f.minSpacing);
   }
+}
 
-  kernel.opt.blend = blend;
-  kernel.opt.shadows = this->Shadows != 0;
-  kernel.opt.shade = shade;
-  kernel.opt.termination = static_cast<float>(this->TerminationThreshold);
-  kernel.opt.doubleAccumulation = this->DoubleAccumulation || this->DoublePrecision;
-  kernel.opt.exactPow = this->DoublePrecision != 0;
-  kernel.opt.lightRaySpacing = this->LightRaySpacing;
-
-  slitlight::View view;
-  view.width = grid.width;
-  view.height = grid.height;
-  view.dt = step;
-  const bool perspective = !cam->GetParallelProjection();
-  if (perspective)
-  {
-    kernel.view = view;
-    slitlight::SetUpPerspective(cam, static_cast<double>(grid.width) / grid.height, impl.source.indexToWorld,
-      impl.source.dims, light, kernel.view.persp);
-    if (farLight)
-    {
-      kernel.view.persp.positional = false;
-      kernel.view.persp.travel = farTravel;
-    }
-  }
-  slitlight::Prepared* volume = &impl.source;
-  this->LastRenderWasDirect = perspective ||
-    slitlight::PlaneView(frame, impl.source.indexToWorld, impl.source.dims, step, view);
+bool vtkSlitLightVolumeMapper::ChoosePlanes(FrameState& f)
+{
+  Internals& impl = *this->Impl;
+  f.volume = &impl.source;
+  this->LastRenderWasDirect =
+    f.perspective || slitlight::PlaneView(f.frame, impl.source.indexToWorld, impl.source.dims, f.step, f.view);
   // An oblique view is resliced (the paper's remedy), or its tilted planes
   // are sampled in place where one front-to-back pass is exact for the light.
-  bool tilted = false;
-  if (!this->LastRenderWasDirect && !this->ResliceObliqueViews && blend == slitlight::Blend::Composite)
+  if (!this->LastRenderWasDirect && !this->ResliceObliqueViews && f.blend == slitlight::Blend::Composite)
   {
     bool offPlane = false;
-    const slitlight::Light l = light ? slitlight::PlaneLight(frame, light, offPlane) : slitlight::Headlight();
-    tilted = !this->Shadows || (!l.positional && l.direction.y >= std::abs(l.direction.x));
-    this->LastRenderWasDirect = tilted;
+    const slitlight::Light l =
+      f.light ? slitlight::PlaneLight(f.frame, f.light, offPlane) : slitlight::Headlight();
+    f.tilted = !this->Shadows || (!l.positional && l.direction.y >= std::abs(l.direction.x));
+    this->LastRenderWasDirect = f.tilted;
   }
   if (!this->LastRenderWasDirect)
   {
-    // The paper's remedy for other views: rotate the volume first.
-    const std::array<double, 9> orientation = { frame.right.x, frame.right.y, frame.right.z,
-      frame.dop.x, frame.dop.y, frame.dop.z, frame.up.x, frame.up.y, frame.up.z };
-    std::array<double, 16> sourceMatrix;
-    std::copy(impl.source.indexToWorld, impl.source.indexToWorld + 16, sourceMatrix.begin());
-    // The frame is recomputed from the camera every frame: pans and zooms
-    // move its axes by rounding only (about 1e-14), which must not reslice.
-    auto same = [](const double* a, const double* b, int n) {
-      for (int i = 0; i < n; ++i)
-      {
-        if (!(std::abs(a[i] - b[i]) <= 1e-9 * (1.0 + std::abs(b[i]))))
-        {
-          return false;
-        }
-      }
-      return true;
-    };
-    if (impl.reslicedFrom != impl.source.builtFrom ||
-      !same(orientation.data(), impl.reslicedOrientation.data(), 9) ||
-      !same(sourceMatrix.data(), impl.reslicedSourceMatrix.data(), 16))
+    if (!this->UpdateReslice(f))
     {
-      double voxels = 0.0;
-      if (!slitlight::Reslice(frame, minSpacing, this->NumberOfThreads, kMaxReslicedVoxels(impl.source),
-            impl.source, impl.resliced, voxels))
-      {
-        vtkErrorMacro("This view reslices the volume onto "
-          << voxels << " voxels of its smallest spacing " << minSpacing
-          << ": too many (extreme aspect ratio?). View it along the slice axis or resample it.");
-        return nullptr;
-      }
-      impl.reslicedOrientation = orientation;
-      impl.reslicedSourceMatrix = sourceMatrix;
-      impl.reslicedFrom = impl.source.builtFrom;
+      return false;
     }
-    volume = &impl.resliced;
-    slitlight::PlaneView(frame, volume->indexToWorld, volume->dims, step, view);
+    f.volume = &impl.resliced;
+    slitlight::PlaneView(f.frame, f.volume->indexToWorld, f.volume->dims, f.step, f.view);
   }
-  if (tilted && this->PlaneSampling == SLICE_PLANES)
+  if (f.tilted && this->PlaneSampling == SLICE_PLANES)
   {
     // No slices to follow: a grid at the data's resolution.
-    grid = slitlight::UniformGrid(width, height, std::max(imageStep, minSpacing / pixels.du));
-    frame = slitlight::GridFrame(pixels, grid);
-    slitlight::PlaneView(frame, volume->indexToWorld, volume->dims, step, view);
+    f.grid = slitlight::UniformGrid(f.width, f.height, std::max(f.imageStep, f.minSpacing / f.pixels.du));
+    f.frame = slitlight::GridFrame(f.pixels, f.grid);
+    slitlight::PlaneView(f.frame, f.volume->indexToWorld, f.volume->dims, f.step, f.view);
   }
-  else if (!perspective && this->PlaneSampling == SLICE_PLANES)
+  else if (!f.perspective && this->PlaneSampling == SLICE_PLANES)
   {
     // The paper's one plane per slice, one column per voxel.
     slitlight::View pixelView;
-    pixelView.width = width;
-    pixelView.height = height;
-    slitlight::PlaneView(pixels, volume->indexToWorld, volume->dims, step, pixelView);
-    grid = slitlight::SliceGrid(
-      pixelView, volume->dims[2], InPlaneSpacing(*volume) / pixels.du, imageStep);
-    frame = slitlight::GridFrame(pixels, grid);
-    view.width = grid.width;
-    view.height = grid.height;
-    slitlight::PlaneView(frame, volume->indexToWorld, volume->dims, step, view);
+    pixelView.width = f.width;
+    pixelView.height = f.height;
+    slitlight::PlaneView(f.pixels, f.volume->indexToWorld, f.volume->dims, f.step, pixelView);
+    f.grid = slitlight::SliceGrid(
+      pixelView, f.volume->dims[2], InPlaneSpacing(*f.volume) / f.pixels.du, f.imageStep);
+    f.frame = slitlight::GridFrame(f.pixels, f.grid);
+    f.view.width = f.grid.width;
+    f.view.height = f.grid.height;
+    slitlight::PlaneView(f.frame, f.volume->indexToWorld, f.volume->dims, f.step, f.view);
   }
-  const int cw = grid.width, ch = grid.height;
-  {
-    // No ray through the volume is longer than its diagonal: bound the
-    // samples per ray (and per row, which the light sweeps store) first.
-    double diagonal = 0.0;
-    for (int r = 0; r < 3; ++r)
-    {
-      double e = 0.0;
-      for (int a = 0; a < 3; ++a)
-      {
-        e += std::abs(indexToWorld->GetElement(r, a)) * (sampleDims[a] - 1);
-      }
-      diagonal += e * e;
-    }
-    const double perRay = std::sqrt(diagonal) / step + 2.0;
-    if (!(perRay <= kMaxSamplesPerRay && perRay * cw <= kMaxSamplesPerRow))
-    {
-      vtkErrorMacro("The sample distance " << step << " gives up to " << perRay
-                                           << " samples per ray across the volume: too many; "
-                                              "raise SampleDistance.");
-      return nullptr;
-    }
-  }
+  return true;
+}
 
-  if (light)
+bool vtkSlitLightVolumeMapper::UpdateReslice(FrameState& f)
+{
+  // The paper's remedy for other views: rotate the volume first, kept while
+  // the orientation, the volume's matrix and the data stand.
+  Internals& impl = *this->Impl;
+  const slitlight::ImageFrame& frame = f.frame;
+  const std::array<double, 9> orientation = { frame.right.x, frame.right.y, frame.right.z,
+    frame.dop.x, frame.dop.y, frame.dop.z, frame.up.x, frame.up.y, frame.up.z };
+  std::array<double, 16> sourceMatrix;
+  std::copy(impl.source.indexToWorld, impl.source.indexToWorld + 16, sourceMatrix.begin());
+  // The frame is recomputed from the camera every frame: pans and zooms
+  // move its axes by rounding only (about 1e-14), which must not reslice.
+  auto same = [](const double* a, const double* b, int n) {
+    for (int i = 0; i < n; ++i)
+    {
+      if (!(std::abs(a[i] - b[i]) <= 1e-9 * (1.0 + std::abs(b[i]))))
+      {
+        return false;
+      }
+    }
+    return true;
+  };
+  if (impl.reslicedFrom == impl.source.builtFrom && same(orientation.data(), impl.reslicedOrientation.data(), 9) &&
+    same(sourceMatrix.data(), impl.reslicedSourceMatrix.data(), 16))
+  {
+    return true;
+  }
+  double voxels = 0.0;
+  if (!slitlight::Reslice(frame, f.minSpacing, this->NumberOfThreads, kMaxReslicedVoxels(impl.source),
+        impl.source, impl.resliced, voxels))
+  {
+    vtkErrorMacro("This view reslices the volume onto "
+      << voxels << " voxels of its smallest spacing " << f.minSpacing
+      << ": too many (extreme aspect ratio?). View it along the slice axis or resample it.");
+    return false;
+  }
+  impl.reslicedOrientation = orientation;
+  impl.reslicedSourceMatrix = sourceMatrix;
+  impl.reslicedFrom = impl.source.builtFrom;
+  return true;
+}
+
+bool vtkSlitLightVolumeMapper::CheckSamplesPerRay(FrameState& f)
+{
+  // No ray through the volume is longer than its diagonal: bound the
+  // samples per ray (and per row, which the light sweeps store) first.
+  double diagonal = 0.0;
+  for (int r = 0; r < 3; ++r)
+  {
+    double e = 0.0;
+    for (int a = 0; a < 3; ++a)
+    {
+      e += std::abs(f.indexToWorld->GetElement(r, a)) * (f.sampleDims[a] - 1);
+    }
+    diagonal += e * e;
+  }
+  const double perRay = std::sqrt(diagonal) / f.step + 2.0;
+  if (!(perRay <= kMaxSamplesPerRay && perRay * f.grid.width <= kMaxSamplesPerRow))
+  {
+    vtkErrorMacro("The sample distance " << f.step << " gives up to " << perRay
+                                         << " samples per ray across the volume: too many; "
+                                            "raise SampleDistance.");
+    return false;
+  }
+  return true;
+}
+
+bool vtkSlitLightVolumeMapper::PerSubVolumeInitialization(FrameState& f)
+{
+  this->SetUpKernelLight(f);
+  const bool sobel = this->GradientEstimator == SOBEL;
+  if (f.shade && (f.volume->gradient.empty() || f.volume->sobel != sobel))
+  {
+    slitlight::ComputeGradients(*f.volume, sobel, this->NumberOfThreads);
+  }
+  this->UpdateTables(f);
+  if (!this->SetUpVolume(f))
+  {
+    return false;
+  }
+  slitlight::Renderer& kernel = f.kernel;
+  kernel.tab = &this->Impl->tables;
+  const slitlight::View::Perspective persp = kernel.view.persp;
+  kernel.view = f.view;
+  kernel.view.persp = persp;
+  kernel.view.persp.enabled = f.perspective;
+  kernel.view.tilted = f.tilted;
+  this->SetUpDepth(f);
+  kernel.refl.diffuse = static_cast<float>(f.property->GetDiffuse(0));
+  kernel.refl.specular = static_cast<float>(f.property->GetSpecular(0));
+  kernel.refl.power = static_cast<float>(f.property->GetSpecularPower(0));
+  kernel.PrepareFrame(this->Impl->frameTables);
+  return true;
+}
+
+void vtkSlitLightVolumeMapper::SetUpKernelLight(FrameState& f)
+{
+  slitlight::Renderer& kernel = f.kernel;
+  if (f.light)
   {
     bool offPlane = false;
-    kernel.light = slitlight::PlaneLight(frame, light, offPlane);
+    kernel.light = slitlight::PlaneLight(f.frame, f.light, offPlane);
     if (offPlane && !this->WarnedDirectionalOffPlane)
     {
       vtkWarningMacro("The directional light leaves the slice planes; its direction is "
@@ -600,42 +733,46 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
   {
     kernel.light = slitlight::Headlight();
   }
-  kernel.light.ambient = kernel.light.color * static_cast<float>(property->GetAmbient(0));
-  if (farLight)
+  kernel.light.ambient = kernel.light.color * static_cast<float>(f.property->GetAmbient(0));
+  if (f.farLight)
   {
-    // (see farLight above)
+    // (see SelectLight)
     kernel.light.positional = false;
-    const glm::dvec2 inPlane(glm::dot(farTravel, frame.right), glm::dot(farTravel, frame.dop));
+    const glm::dvec2 inPlane(glm::dot(f.farTravel, f.frame.right), glm::dot(f.farTravel, f.frame.dop));
     kernel.light.direction =
       glm::length(inPlane) > 0.0 ? inPlane / glm::length(inPlane) : glm::dvec2(0.0, 1.0);
   }
-  const bool sobel = this->GradientEstimator == SOBEL;
-  if (shade && (volume->gradient.empty() || volume->sobel != sobel))
-  {
-    slitlight::ComputeGradients(*volume, sobel, this->NumberOfThreads);
-  }
+}
 
+void vtkSlitLightVolumeMapper::UpdateTables(FrameState& f)
+{
   // The tables change only with the property (its transfer functions
   // included in its MTime), the scattering function, the window, the step,
   // the table size and shadows.
-  const std::array<double, 8> tablesKey = { static_cast<double>(property->GetMTime()),
+  Internals& impl = *this->Impl;
+  const std::array<double, 8> tablesKey = { static_cast<double>(f.property->GetMTime()),
     this->ScatteringFunction ? static_cast<double>(this->ScatteringFunction->GetMTime()) : -1.0,
-    window[0], window[1], step, static_cast<double>(this->LookupTableSize),
+    f.window[0], f.window[1], f.step, static_cast<double>(this->LookupTableSize),
     static_cast<double>(this->Shadows != 0),
     static_cast<double>(reinterpret_cast<uintptr_t>(this->ScatteringFunction)) };
-  if (tablesKey != impl.tablesKey || impl.tablesProperty != property)
+  if (tablesKey != impl.tablesKey || impl.tablesProperty != f.property)
   {
-    slitlight::BuildTables(property, this->ScatteringFunction, window[0], window[1],
-      this->LookupTableSize, step, this->Shadows != 0, impl.tables);
+    slitlight::BuildTables(f.property, this->ScatteringFunction, f.window[0], f.window[1],
+      this->LookupTableSize, f.step, this->Shadows != 0, impl.tables);
     impl.tablesKey = tablesKey;
-    impl.tablesProperty = property;
+    impl.tablesProperty = f.property;
     ++impl.tablesGeneration;
   }
+}
 
-  slitlight::Volume kv;
-  if (!this->SetUpRegion(&sampleToPhysical->Element[0][0], volume->toSource, kv.region))
+bool vtkSlitLightVolumeMapper::SetUpVolume(FrameState& f)
+{
+  Internals& impl = *this->Impl;
+  slitlight::Volume& kv = f.kv;
+  slitlight::Prepared* volume = f.volume;
+  if (!this->SetUpRegion(&f.sampleToPhysical->Element[0][0], volume->toSource, kv.region))
   {
-    return nullptr;
+    return false;
   }
   if (volume != &impl.source && !impl.tables.empty[impl.tables.Index(0.0f)])
   {
@@ -651,8 +788,8 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
     }
   }
   kv.density = volume->density.data();
-  kv.nearest = property->GetInterpolationType() == VTK_NEAREST_INTERPOLATION;
-  kv.gradient = shade ? volume->gradient.data() : nullptr;
+  kv.nearest = f.property->GetInterpolationType() == VTK_NEAREST_INTERPOLATION;
+  kv.gradient = f.shade ? volume->gradient.data() : nullptr;
   if (this->EmptySpaceSkipping)
   {
     this->UpdateEmptySpace(*volume);
@@ -661,51 +798,57 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
     kv.emptyRadius = impl.emptyRadius.data();
     kv.slabRadius = impl.slabRadius.data();
     kv.nearRadius = impl.nearRadius.data();
-    if (!tilted)
+    if (!f.tilted)
     {
       // A plane's view rays all run (nearly) one way: the strips ahead of them.
-      kv.runAxis = std::abs(view.depthStep.x) > std::abs(view.depthStep.y) ? 0 : 1;
-      kv.runSign = view.depthStep[kv.runAxis] < 0.0 ? -1 : 1;
+      kv.runAxis = std::abs(f.view.depthStep.x) > std::abs(f.view.depthStep.y) ? 0 : 1;
+      kv.runSign = f.view.depthStep[kv.runAxis] < 0.0 ? -1 : 1;
       this->UpdateRunAhead(*volume, kv.runAxis, kv.runSign);
       kv.runAhead = impl.runAhead.data();
     }
   }
   std::copy(volume->dims, volume->dims + 3, kv.dims);
-  kernel.vol = &kv;
-  kernel.tab = &impl.tables;
-  this->LastRenderIntermixed = false;
-  const slitlight::View::Perspective persp = kernel.view.persp;
-  kernel.view = view;
-  kernel.view.persp = persp;
-  kernel.view.persp.enabled = perspective;
-  kernel.view.tilted = tilted;
-  if (depth)
-  {
-    // The depth at each computed pixel's centre (the nearest pixel's).
-    impl.depth.resize(static_cast<size_t>(cw) * ch);
-    for (int j = 0; j < ch; ++j)
-    {
-      const int y = std::min(height - 1, std::max(0, static_cast<int>(std::floor(grid.y0 + j * grid.sy + 0.5))));
-      for (int i = 0; i < cw; ++i)
-      {
-        const int x = std::min(width - 1, std::max(0, static_cast<int>(std::floor(grid.x0 + i * grid.sx + 0.5))));
-        impl.depth[static_cast<size_t>(j) * cw + i] = depth[static_cast<size_t>(y) * width + x];
-      }
-    }
-    this->LastRenderIntermixed = true;
-    kernel.view.stopDepth = impl.depth.data();
-    kernel.view.depthLength = frame.depthLength;
-    cam->GetClippingRange(kernel.view.clipNear, kernel.view.clipFar);
-  }
-  kernel.refl.diffuse = static_cast<float>(property->GetDiffuse(0));
-  kernel.refl.specular = static_cast<float>(property->GetSpecular(0));
-  kernel.refl.power = static_cast<float>(property->GetSpecularPower(0));
-  kernel.PrepareFrame(impl.frameTables);
+  f.kernel.vol = &kv;
+  return true;
+}
 
-  // The image: one float RGBA array, row 0 at the bottom.
+void vtkSlitLightVolumeMapper::SetUpDepth(FrameState& f)
+{
+  // View rays stop at the depth buffer's value at each computed pixel's
+  // centre (the nearest pixel's).
+  this->LastRenderIntermixed = false;
+  if (!f.depth)
+  {
+    return;
+  }
+  Internals& impl = *this->Impl;
+  const int cw = f.grid.width, ch = f.grid.height;
+  impl.depth.resize(static_cast<size_t>(cw) * ch);
+  for (int j = 0; j < ch; ++j)
+  {
+    const int y =
+      std::min(f.height - 1, std::max(0, static_cast<int>(std::floor(f.grid.y0 + j * f.grid.sy + 0.5))));
+    for (int i = 0; i < cw; ++i)
+    {
+      const int x =
+        std::min(f.width - 1, std::max(0, static_cast<int>(std::floor(f.grid.x0 + i * f.grid.sx + 0.5))));
+      impl.depth[static_cast<size_t>(j) * cw + i] = f.depth[static_cast<size_t>(y) * f.width + x];
+    }
+  }
+  this->LastRenderIntermixed = true;
+  f.kernel.view.stopDepth = impl.depth.data();
+  f.kernel.view.depthLength = f.frame.depthLength;
+  f.cam->GetClippingRange(f.kernel.view.clipNear, f.kernel.view.clipFar);
+}
+
+void vtkSlitLightVolumeMapper::RenderSubVolume(FrameState& f)
+{
+  // The image: one float RGBA array, row 0 at the bottom (the same array
+  // from frame to frame: no allocation per frame).
+  Internals& impl = *this->Impl;
+  const int width = f.width, height = f.height, cw = f.grid.width, ch = f.grid.height;
   this->Image->Initialize();
   this->Image->SetDimensions(width, height, 1);
-  // (the same array from frame to frame: no allocation per frame)
   vtkFloatArray* rgba = impl.rgba;
   rgba->SetName("RGBA");
   rgba->SetNumberOfComponents(4);
@@ -715,14 +858,14 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
 
   // Rows in chunks, so that progress is reported and an abort is seen
   // between them (VTK's events are raised from this thread only).
-  const bool fullSize = grid.FullSize(width, height);
+  const bool fullSize = f.grid.FullSize(width, height);
   impl.coarse.resize(fullSize ? 0 : 4 * static_cast<size_t>(cw) * ch);
   RowFunctor rows;
-  rows.renderer = &kernel;
+  rows.renderer = &f.kernel;
   rows.rgba = fullSize ? rgba->GetPointer(0) : impl.coarse.data();
   this->InvokeEvent(vtkCommand::StartEvent, nullptr);
   const int chunks = std::min(ch, 8); // few barriers: rows differ in cost
-  vtkRenderWindow* renWin = ren->GetRenderWindow();
+  vtkRenderWindow* renWin = f.ren->GetRenderWindow();
   this->LastRenderAborted = false;
   int done = 0; // rows rendered (each row clears its own pixels first)
   for (int c = 0; c < chunks && !this->LastRenderAborted; ++c)
@@ -736,25 +879,28 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
   }
   // An aborted render leaves the rows it did not reach empty.
   std::fill(rows.rgba + 4 * static_cast<size_t>(cw) * done, rows.rgba + 4 * static_cast<size_t>(cw) * ch, 0.0f);
-  // No output ever holds NaN or Inf (slitlight::Finite).
-  float* out = rgba->GetPointer(0);
-  if (fullSize)
+  this->FinishImage(f);
+  this->InvokeEvent(vtkCommand::EndEvent, nullptr);
+}
+
+void vtkSlitLightVolumeMapper::FinishImage(FrameState& f)
+{
+  // The computed pixels onto the full-size image; no output ever holds NaN
+  // or Inf (slitlight::Finite).
+  Internals& impl = *this->Impl;
+  const int width = f.width, height = f.height;
+  float* out = impl.rgba->GetPointer(0);
+  if (f.grid.FullSize(width, height))
   {
     slitlight::ParallelFor(this->NumberOfThreads, 0, 4 * static_cast<vtkIdType>(width) * height, 65536,
       [&](vtkIdType b, vtkIdType e) { slitlight::MakeFinite(out, b, e); });
+    return;
   }
-  else
-  {
-    impl.resampleColumns.SetUp(grid, width);
-    slitlight::ParallelFor(this->NumberOfThreads, 0, height, 16, [&](vtkIdType b, vtkIdType e) {
-      slitlight::Resample(impl.coarse.data(), grid, impl.resampleColumns, out, width, static_cast<int>(b),
-        static_cast<int>(e));
-    });
-  }
-  this->InvokeEvent(vtkCommand::EndEvent, nullptr);
-  timer->StopTimer();
-  this->LastRenderTime = timer->GetElapsedTime();
-  return this->Image;
+  impl.resampleColumns.SetUp(f.grid, width);
+  slitlight::ParallelFor(this->NumberOfThreads, 0, height, 16, [&](vtkIdType b, vtkIdType e) {
+    slitlight::Resample(impl.coarse.data(), f.grid, impl.resampleColumns, out, width, static_cast<int>(b),
+      static_cast<int>(e));
+  });
 }
 
 vtkDataArray* vtkSlitLightVolumeMapper::SelectScalars(vtkImageData* input,

@@ -388,8 +388,41 @@ protected:
   bool WarnedGradientOpacity = false;
 
   /// The image, with view rays stopped at depth (a depth buffer of the
-  /// renderer's size, or nullptr).
+  /// renderer's size, or nullptr): the stages below in turn.
   vtkImageData* RenderImage(vtkRenderer* ren, vtkVolume* vol, const float* depth);
+
+  /// What one render works out, stage by stage.
+  struct FrameState;
+  ///@{
+  /// The stages of a render, as vtkFixedPointVolumeRayCastMapper::Render's;
+  /// each returns false on an error it has reported.
+  /// Input, blend mode, density window and cache, camera and level of detail:
+  bool PerImageInitialization(FrameState& f);
+  /// Lights, the slice planes (direct, tilted or resliced) and their budget:
+  bool PerVolumeInitialization(FrameState& f);
+  /// The kernel's light, gradients, tables, region, empty space and depth:
+  bool PerSubVolumeInitialization(FrameState& f);
+  /// The image rows, with progress events and aborts, then FinishImage:
+  void RenderSubVolume(FrameState& f);
+  ///@}
+  ///@{
+  /// The steps of those stages.
+  bool CheckInput(FrameState& f);
+  bool SelectBlend(FrameState& f);
+  bool SelectWindow(FrameState& f);
+  bool UpdateDensities(FrameState& f);
+  bool SetUpCamera(FrameState& f);
+  void SetUpLevelOfDetail(FrameState& f);
+  void SelectLight(FrameState& f);
+  bool ChoosePlanes(FrameState& f);
+  bool UpdateReslice(FrameState& f);
+  bool CheckSamplesPerRay(FrameState& f);
+  void SetUpKernelLight(FrameState& f);
+  void UpdateTables(FrameState& f);
+  bool SetUpVolume(FrameState& f);
+  void SetUpDepth(FrameState& f);
+  void FinishImage(FrameState& f);
+  ///@}
   /// RenderImage, with running out of memory reported as an error.
   vtkImageData* RenderImageOrError(vtkRenderer* ren, vtkVolume* vol, const float* depth);
 
