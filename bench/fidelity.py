@@ -356,6 +356,8 @@ def scene_list():
         S("sphere colour semi noshade u3", "sphere48",
           lambda: ramp_property(200, 900, (0.2, 0.4, 1.0), (1.0, 0.9, 0.5), max_opacity=0.3, shade=False,
                                 unit_distance=3.0), fast=True),
+        S("sphere white semi noshade ambient0", "sphere48",
+          lambda: ramp_property(100, 1000, max_opacity=0.1, shade=False, material=(0.0, 1.0, 0.0, 1.0)), fast=True),
         S("sphere white semi shade lightkit", "sphere48",
           lambda: ramp_property(200, 900, max_opacity=0.2, shade=True, material=(0.3, 0.8, 0.2, 10.0)),
           lights="kit", fast=True),
