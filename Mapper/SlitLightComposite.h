@@ -519,6 +519,7 @@ struct Emitter
   Shader<H, Positional> shader;
   const float* viewAlpha = nullptr;
   const SampleLight* sampleLight = nullptr;
+  const FillLights* fill = nullptr; // null: none (they need the gradient of unlit samples too)
 
   /// Adds the sample to view ray `ray`, its reflection (shading on)
   /// worked out later in Flush; the view ray's transmittance is updated
@@ -535,7 +536,7 @@ struct Emitter
       return;
     }
     const int k = b.n++;
-    b.g[k] = incident > 0.0f ? look.Gradient(c) : vec4a(0.0f);
+    b.g[k] = incident > 0.0f || fill ? look.Gradient(c) : vec4a(0.0f);
     if (Positional)
     {
       b.u[k] = u;
@@ -571,7 +572,27 @@ struct Emitter
     {
       this->Emit(rays[b.ray[k]], b.T[k], b.idx[k], b.incident[k], glm::vec2(wx[k], wy[k]));
     }
+    if (fill)
+    {
+      for (int k = 0; k < b.n; ++k)
+      {
+        this->EmitFill(rays[b.ray[k]], b.T[k], b.idx[k], b.g[k]);
+      }
+    }
     b.n = 0;
+  }
+
+  /// The unshadowed fill lights' reflection of a sample with index gradient g.
+  template <typename Acc>
+  void EmitFill(ViewRay<Acc>& ray, Acc T, int idx, const vec4a& g) const
+  {
+    vec4a d, sp;
+    shader.Fill(*fill, g, d, sp);
+    const SampleLight& sl = sampleLight[idx];
+    const vec4a e = d * sl.fillDiffuse + sp * sl.fillSpecular;
+    ray.r += T * e.x;
+    ray.g += T * e.y;
+    ray.b += T * e.z;
   }
 
   /// The light of entry idx with Phong weights w, through transmittance T, into ray.
@@ -622,7 +643,8 @@ SLITLIGHT_INLINE detail::Emitter<I, H, Positional> Renderer::MakeEmitter() const
     {
       shader.toView[c] = vec4a(toView[c], 0.0f);
     }
-    shader.lightDir = glm::vec3(-static_cast<float>(light.direction.x), -static_cast<float>(light.direction.y), 0.0f);
+    shader.lightDir = light.toLight;
+    shader.halfDir = detail::HalfVector(light.toLight, glm::vec3(0.0f, -1.0f, 0.0f));
     shader.lightPos = glm::vec2(light.position);
     shader.power = refl.power;
     if (H == Shading::Phong && !lookup->pow.empty())
@@ -633,6 +655,7 @@ SLITLIGHT_INLINE detail::Emitter<I, H, Positional> Renderer::MakeEmitter() const
   }
   em.viewAlpha = tab->viewAlpha.data();
   em.sampleLight = lookup->sampleLight.data();
+  em.fill = H != Shading::Off && fill.count > 0 ? &fill : nullptr;
   return em;
 }
 

@@ -196,6 +196,51 @@ bool PlaneView(const ImageFrame& f, const double indexToWorld[16], const int dim
   return planar;
 }
 
+glm::vec3 LightColor(const double rgb[3], double intensity)
+{
+  // Within [0, the largest float] (NaN: 0), so that the kernel never
+  // multiplies an infinite light by a zero weight.
+  glm::vec3 out;
+  for (int c = 0; c < 3; ++c)
+  {
+    const double v = rgb[c] * intensity;
+    out[c] = v > 0.0 ? static_cast<float>(std::min(v, static_cast<double>(FLT_MAX))) : 0.0f;
+  }
+  return out;
+}
+
+namespace
+{
+/// The unit vector from a light's focal point to its position (world), or 0.
+glm::dvec3 ToLight(vtkLight* vtkL)
+{
+  double pos[3], focal[3];
+  vtkL->GetTransformedPosition(pos);
+  vtkL->GetTransformedFocalPoint(focal);
+  const glm::dvec3 to(pos[0] - focal[0], pos[1] - focal[1], pos[2] - focal[2]);
+  const double len = glm::length(to);
+  return len > 0.0 && std::isfinite(len) ? to / len : glm::dvec3(0.0);
+}
+
+/// A world vector in the frame's (u, t, up) coordinates.
+glm::vec3 InFrame(const ImageFrame& f, const glm::dvec3& w)
+{
+  return glm::vec3(glm::dot(w, f.right), glm::dot(w, f.dop), glm::dot(w, f.up));
+}
+}
+
+void FillLightOf(const ImageFrame& f, vtkLight* vtkL, FillLights& fill)
+{
+  const int k = fill.count++;
+  double rgb[3];
+  vtkL->GetDiffuseColor(rgb);
+  fill.diffuse[k] = LightColor(rgb, vtkL->GetIntensity());
+  vtkL->GetSpecularColor(rgb);
+  fill.specular[k] = LightColor(rgb, vtkL->GetIntensity());
+  fill.toLightW[k] = ToLight(vtkL);
+  fill.toLight[k] = InFrame(f, fill.toLightW[k]);
+}
+
 Light PlaneLight(const ImageFrame& f, vtkLight* vtkL, bool& offPlane)
 {
   Light l;
@@ -204,14 +249,9 @@ Light PlaneLight(const ImageFrame& f, vtkLight* vtkL, bool& offPlane)
   vtkL->GetTransformedPosition(pos);
   vtkL->GetTransformedFocalPoint(focal);
   vtkL->GetDiffuseColor(rgb);
-  const double intensity = vtkL->GetIntensity();
-  // Intensity x colour within [0, the largest float] (NaN: 0), so that the
-  // kernel never multiplies an infinite light by a zero weight.
-  for (int c = 0; c < 3; ++c)
-  {
-    const double v = rgb[c] * intensity;
-    l.color[c] = v > 0.0 ? static_cast<float>(std::min(v, static_cast<double>(FLT_MAX))) : 0.0f;
-  }
+  l.color = LightColor(rgb, vtkL->GetIntensity());
+  vtkL->GetSpecularColor(rgb);
+  l.specular = LightColor(rgb, vtkL->GetIntensity());
   const glm::dvec3 p(pos[0], pos[1], pos[2]);
   if (vtkL->GetPositional())
   {
@@ -219,6 +259,10 @@ Light PlaneLight(const ImageFrame& f, vtkLight* vtkL, bool& offPlane)
     l.position = glm::dvec2(glm::dot(p - f.corner, f.right), glm::dot(p - f.corner, f.dop));
     return l;
   }
+  // Shading takes the light's own direction; its rays (shadows), the
+  // direction projected onto the slice planes.
+  const glm::dvec3 to = ToLight(vtkL);
+  l.toLight = glm::length(to) > 0.0 ? InFrame(f, to) : glm::vec3(0.0f, -1.0f, 0.0f);
   const glm::dvec3 travel = glm::dvec3(focal[0], focal[1], focal[2]) - p;
   glm::dvec2 inPlane(glm::dot(travel, f.right), glm::dot(travel, f.dop));
   const double len = glm::length(inPlane), full = glm::length(travel);

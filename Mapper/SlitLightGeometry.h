@@ -56,6 +56,13 @@ bool PlaneView(const ImageFrame& frame, const double indexToWorld[16], const int
 /// than a degree (it is then projected onto them).
 Light PlaneLight(const ImageFrame& frame, vtkLight* light, bool& offPlane);
 
+/// Intensity x colour, as the kernel takes it.
+glm::vec3 LightColor(const double rgb[3], double intensity);
+
+/// Appends a VTK light to the fill lights (directional, unshadowed),
+/// seen in the frame's (u, t, up) coordinates (fill.count < FillLights::Max).
+void FillLightOf(const ImageFrame& frame, vtkLight* light, FillLights& fill);
+
 /// A directional headlight of intensity 1 along the direction of projection.
 Light Headlight();
 

@@ -225,6 +225,7 @@ struct Tables
   // absorption leaves (detail::SelfShadowing); 1 without shadows.
   std::vector<float> litWeight;
   bool explicitScattering = false;
+  bool unshadedScattering = false; // f_s is VTK's unshaded opacity x colour
   double unitDistance = 1.0;      // ScalarOpacityUnitDistance
 
   int Index(float d) const { return static_cast<int>(d * (this->size - 1) + 0.5f); }
@@ -235,9 +236,23 @@ struct Light
 {
   bool positional = false;
   glm::dvec2 position{ 0.0 };           // (u, t) of the slit, positional light
-  glm::dvec2 direction{ 0.0, 1.0 };     // unit direction of travel, directional light
-  glm::vec3 color{ 1.0f };              // intensity * colour of the slit light
-  glm::vec3 ambient{ 0.0f };            // Ambient * light colour: unshadowed (paper: 0)
+  glm::dvec2 direction{ 0.0, 1.0 };     // unit direction of travel in the plane (the light rays)
+  glm::vec3 toLight{ 0.0f, -1.0f, 0.0f }; // directional: unit (u, t, up) vector to the light (shading)
+  glm::vec3 color{ 1.0f };              // intensity * diffuse colour of the slit light
+  glm::vec3 specular{ 1.0f };           // intensity * specular colour of the slit light
+  glm::vec3 ambient{ 0.0f };            // Ambient * the lights' ambient colours: unshadowed
+};
+
+/// The other switched-on lights: directional, unshadowed (VTK's
+/// vtkEncodedGradientShader takes every light as directional too).
+struct FillLights
+{
+  static constexpr int Max = 16;
+  int count = 0;
+  glm::vec3 toLight[Max];   // unit (u, t, up) vector to the light
+  glm::vec3 diffuse[Max];   // intensity * diffuse colour
+  glm::vec3 specular[Max];  // intensity * specular colour
+  glm::dvec3 toLightW[Max]; // world vector to the light (perspective rows)
 };
 
 /// Phong reflection (equations 4-7), with the property's coefficients.
@@ -247,6 +262,26 @@ struct Reflection
   float specular = 0.0f;
   float power = 1.0f;
 };
+
+namespace detail
+{
+/// VTK's specular weight (vtkEncodedGradientShader): Blinn's half vector h
+/// between the light and the viewer, (n.h)^power where the light reaches
+/// the surface (n.l > 0) and n.h > 0.001; 0 elsewhere.
+template <typename PowFn>
+SLITLIGHT_INLINE float BlinnWeight(float ndotl, float ndoth, PowFn pow)
+{
+  return ndotl > 0.0f && ndoth > 0.001f ? pow(std::min(ndoth, 1.0f)) : 0.0f;
+}
+
+/// The unit half vector between unit vectors l and v (0 when they cancel).
+inline glm::vec3 HalfVector(const glm::vec3& l, const glm::vec3& v)
+{
+  const glm::vec3 h = l + v;
+  const float len2 = glm::dot(h, h);
+  return len2 > 0.0f ? h * (1.0f / std::sqrt(len2)) : glm::vec3(0.0f);
+}
+}
 
 /// Where the slice planes and the image columns lie in the volume.
 struct View
@@ -353,8 +388,10 @@ struct SampleLight
 {
   vec4a scatter{ 0.0f };  // f_s
   vec4a diffuse{ 0.0f };  // times max(N.L, 0)
-  vec4a specular{ 0.0f }; // times (R.V)^power
+  vec4a specular{ 0.0f }; // times BlinnWeight: (N.H)^power
   vec4a ambient{ 0.0f };  // unshadowed, not times the incident light
+  vec4a fillDiffuse{ 0.0f };  // the fill lights': times their diffuse sum
+  vec4a fillSpecular{ 0.0f }; // times their specular sum
 };
 
 struct FrameTables
@@ -541,35 +578,53 @@ inline Sample StepSample(const Tables& tab, int idx, double ds, bool shadows = f
   const glm::vec3 scattering = tab.explicitScattering
     ? glm::vec3(static_cast<float>(
         ExplicitScattering(tab.scatteringPerUnit[idx], tab.extinction[idx], ds, tab.unitDistance)))
-    : alpha * colour;
+    : (tab.unshadedScattering ? alpha * colour : glm::vec3(0.0f));
   return { alpha, scattering, alpha * colour,
     shadows ? static_cast<float>(SelfShadowing(alpha)) : 1.0f };
 }
 
 /// Light returned towards the viewer by one sample: isotropic scattering
-/// (equation 3) plus Phong reflection (equations 4-6), times the incident
-/// light. V is the unit vector to the viewer in (u, t, up); gradient() gives
-/// the density gradient in the same frame, and is called only when needed.
+/// (equation 3) plus reflection (equations 4-6: VTK's diffuse and Blinn
+/// specular terms) of the slit light, times the incident light, and of the
+/// unshadowed fill lights. V is the unit vector to the viewer in (u, t, up);
+/// gradient() gives the density gradient in the same frame, and is called
+/// only when needed; fillToLight the fill lights' directions in that frame.
 template <bool Shade, typename GradientFn>
 inline glm::vec3 Emission(const Sample& smp, float incident, const Light& light,
-  const Reflection& refl, GradientFn gradient, const glm::vec3& V, double u, double t)
+  const Reflection& refl, GradientFn gradient, const glm::vec3& V, double u, double t,
+  const FillLights& fill, const glm::vec3* fillToLight)
 {
   const float lit = incident * smp.lit;
   glm::vec3 e = lit * light.color * smp.scattering + light.ambient * smp.reflectance;
-  if (Shade)
+  if (!Shade || (incident <= 0.0f && fill.count == 0))
   {
-    glm::vec3 n = gradient();
-    const float len = glm::length(n);
-    if (!(len > 1e-12f) || incident <= 0.0f)
+    return e;
+  }
+  glm::vec3 n = gradient();
+  const float len = glm::length(n);
+  if (!(len > 1e-12f))
+  {
+    return e; // no surface: no reflection (and no NaN)
+  }
+  n /= len;
+  if (glm::dot(n, V) < 0.0f)
+  {
+    n = -n; // two-sided: the normal faces the viewer
+  }
+  auto pow = [&](float x) { return std::pow(x, refl.power); };
+  auto reflect = [&](const glm::vec3& l, const glm::vec3& diffuse, const glm::vec3& specular) {
+    const float ndotl = glm::dot(n, l);
+    glm::vec3 r = (refl.diffuse * std::max(ndotl, 0.0f)) * diffuse * smp.reflectance;
+    if (refl.specular > 0.0f)
     {
-      return e; // no surface, or no light: no reflection (and no NaN)
+      const float w = BlinnWeight(ndotl, glm::dot(n, HalfVector(l, V)), pow);
+      r += (refl.specular * smp.alpha * w) * specular;
     }
-    n /= len;
-    if (glm::dot(n, V) < 0.0f)
-    {
-      n = -n; // two-sided: the normal faces the viewer
-    }
-    glm::vec3 l;
+    return r;
+  };
+  if (incident > 0.0f)
+  {
+    glm::vec3 l = light.toLight;
     if (light.positional)
     {
       glm::vec2 toLight(
@@ -577,19 +632,11 @@ inline glm::vec3 Emission(const Sample& smp, float incident, const Light& light,
       const float d = glm::length(toLight);
       l = d > 0.0f ? glm::vec3(toLight / d, 0.0f) : V;
     }
-    else
-    {
-      l = glm::vec3(-static_cast<float>(light.direction.x), -static_cast<float>(light.direction.y), 0.0f);
-    }
-    const float ndotl = std::max(glm::dot(n, l), 0.0f);
-    glm::vec3 phong = refl.diffuse * ndotl * smp.reflectance;
-    if (refl.specular > 0.0f)
-    {
-      const glm::vec3 reflected = 2.0f * glm::dot(n, l) * n - l;
-      const float rdotv = std::max(glm::dot(reflected, V), 0.0f);
-      phong += refl.specular * smp.alpha * std::pow(rdotv, refl.power) * glm::vec3(1.0f);
-    }
-    e += lit * light.color * phong;
+    e += lit * reflect(l, light.color, light.specular);
+  }
+  for (int k = 0; k < fill.count; ++k)
+  {
+    e += reflect(fillToLight[k], fill.diffuse[k], fill.specular[k]);
   }
   return e;
 }
@@ -616,6 +663,7 @@ public:
   const Tables* tab = nullptr;
   Light light;
   Reflection refl;
+  FillLights fill;
   View view;
   Options opt;
   const FrameTables* lookup = nullptr;
@@ -650,17 +698,20 @@ public:
       }
     }
     lookup.sampleLight.resize(tab->size);
-    const vec4a color(light.color, 0.0f), ambient(light.ambient, 0.0f);
+    const vec4a color(light.color, 0.0f), specular(light.specular, 0.0f), ambient(light.ambient, 0.0f);
     for (int i = 0; i < tab->size; ++i)
     {
       const vec4a sc(tab->scattering[3 * i], tab->scattering[3 * i + 1], tab->scattering[3 * i + 2], 0.0f);
       const vec4a rf(tab->reflectance[3 * i], tab->reflectance[3 * i + 1], tab->reflectance[3 * i + 2], 0.0f);
-      const vec4a lit = tab->litWeight[i] * color;
+      const float lit = tab->litWeight[i];
       SampleLight& l = lookup.sampleLight[i];
-      l.scatter = lit * sc;
-      l.diffuse = refl.diffuse * lit * rf;
-      l.specular = (refl.specular * tab->viewAlpha[i]) * lit;
+      l.scatter = lit * color * sc;
+      l.diffuse = refl.diffuse * lit * color * rf;
+      l.specular = (refl.specular * tab->viewAlpha[i] * lit) * specular;
       l.ambient = ambient * rf;
+      l.fillDiffuse = refl.diffuse * rf;
+      l.fillSpecular = vec4a(refl.specular * tab->viewAlpha[i]);
+      l.fillSpecular.w = 0.0f;
     }
   }
 

@@ -50,6 +50,12 @@ inline Renderer::FanPlane Renderer::FanPlaneOf(int j) const
     const double wl = glm::length(w);
     f.light.positional = false;
     f.light.direction = wl > 0.0 ? w / wl : glm::dvec2(0.0, 1.0);
+    // Shading takes the light's own direction, in the row's (right, T, N).
+    const glm::dvec3 to = -P.travel;
+    const double tl = glm::length(to);
+    f.light.toLight = tl > 0.0
+      ? glm::vec3(glm::dvec3(glm::dot(to, P.rightW), glm::dot(to, f.T), glm::dot(to, f.N)) / tl)
+      : glm::vec3(0.0f, -1.0f, 0.0f);
   }
   return f;
 }
@@ -191,6 +197,12 @@ void Renderer::FanRow(const Fan& fan, float* out, Scratch& s) const
   basisT[1] = glm::dvec3(P.rightW.y, f.T.y, f.N.y);
   basisT[2] = glm::dvec3(P.rightW.z, f.T.z, f.N.z);
   const glm::dmat3 gradientToPlane = basisT * P.gradientToWorld;
+  glm::vec3 fillToLight[FillLights::Max];
+  for (int k = 0; k < fill.count; ++k)
+  {
+    const glm::dvec3& w = fill.toLightW[k];
+    fillToLight[k] = glm::vec3(glm::dot(w, P.rightW), glm::dot(w, f.T), glm::dot(w, f.N));
+  }
   s.viewT.assign(w, 1.0f);
   s.color.assign(3 * static_cast<size_t>(w), 0.0f);
 
@@ -302,7 +314,7 @@ void Renderer::FanRow(const Fan& fan, float* out, Scratch& s) const
         return glm::vec3(gradientToPlane * glm::dvec3(plane.Gradient(p.x, p.y)));
       };
       const glm::vec3 V = glm::vec3(glm::normalize(glm::dvec3(-sl, -1.0, 0.0)));
-      const glm::vec3 e = detail::Emission<Shade>(smp, incident, f.light, refl, gradient, V, u, t);
+      const glm::vec3 e = detail::Emission<Shade>(smp, incident, f.light, refl, gradient, V, u, t, fill, fillToLight);
       s.color[3 * i] += s.viewT[i] * e.x;
       s.color[3 * i + 1] += s.viewT[i] * e.y;
       s.color[3 * i + 2] += s.viewT[i] * e.z;

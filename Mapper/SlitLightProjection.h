@@ -50,7 +50,7 @@ struct Projection
       default:
       {
         const Sample smp = step(tab.Index(d));
-        sum += glm::dvec3(smp.scattering);
+        sum += glm::dvec3(smp.reflectance); // opacity x colour, unlit
         alphaSum += smp.alpha;
       }
     }

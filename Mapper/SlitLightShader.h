@@ -1,7 +1,9 @@
 // SlitLightShader.h: the reflection of the slit light (section 3.2,
-// equations 4-7): Phong with gradient normals, two-sided, ambient 0, for
+// equations 4-7) with gradient normals, two-sided, as VTK shades volumes:
+// diffuse max(N.L, 0) and Blinn's specular (N.H)^power (BlinnWeight), for
 // one sample (Phong) or four at once (PhongN: the same operations lane by
-// lane, so the same bits). Included by SlitLightComposite.h.
+// lane, so the same bits); and the fill lights' (Fill). Included by
+// SlitLightComposite.h.
 #ifndef SlitLightShader_h
 #define SlitLightShader_h
 
@@ -19,6 +21,7 @@ struct Shader
 {
   vec4a toView[3];            // index gradient -> (u, t, up): the matrix's columns
   glm::vec3 lightDir{ 0.0f }; // directional: unit vector to the light
+  glm::vec3 halfDir{ 0.0f };  // directional: the half vector of lightDir and the viewer
   glm::vec2 lightPos{ 0.0f }; // positional: (u, t) of the slit
   float power = 1.0f;
   const float* powTable = nullptr; // x^power on [0, 1], powSize entries; null: std::pow
@@ -35,37 +38,75 @@ struct Shader
     return Lerp(powTable[i], powTable[i + 1], c - i);
   }
 
-  /// The Phong weights of a sample with index gradient g at (u, t):
-  /// max(N.L, 0) for the diffuse term and (R.V)^power for the specular one.
-  SLITLIGHT_INLINE glm::vec2 Phong(const vec4a& g, float u, float t) const
+  /// The unit normal (two-sided: facing the viewer, V = -t) of index
+  /// gradient g; false where there is no surface.
+  SLITLIGHT_INLINE bool Normal(const vec4a& g, glm::vec3& n) const
   {
     const vec4a v = toView[0] * g.x + toView[1] * g.y + toView[2] * g.z;
-    glm::vec3 n(v.x, v.y, v.z);
-    const float len2 = glm::dot(n, n);
+    n = glm::vec3(v.x, v.y, v.z);
+    const float len2 = n.x * n.x + n.y * n.y + n.z * n.z;
     if (!(len2 > 1e-24f))
     {
-      return glm::vec2(0.0f); // no surface: no reflection (and no NaN)
+      return false; // no surface: no reflection (and no NaN)
     }
     n *= 1.0f / std::sqrt(len2);
     if (n.y > 0.0f)
     {
-      n = -n; // two-sided: the normal faces the viewer (V = -t)
+      n = -n;
     }
-    glm::vec3 l = lightDir;
+    return true;
+  }
+
+  /// The weights of a sample with index gradient g at (u, t): max(N.L, 0)
+  /// for the diffuse term and BlinnWeight for the specular one.
+  SLITLIGHT_INLINE glm::vec2 Phong(const vec4a& g, float u, float t) const
+  {
+    glm::vec3 n;
+    if (!this->Normal(g, n))
+    {
+      return glm::vec2(0.0f);
+    }
+    glm::vec3 l = lightDir, h = halfDir;
     if (Positional)
     {
-      const glm::vec2 toLight(lightPos.x - u, lightPos.y - t);
-      const float d = glm::length(toLight);
-      l = d > 0.0f ? glm::vec3(toLight / d, 0.0f) : glm::vec3(0.0f, -1.0f, 0.0f);
+      const float tx = lightPos.x - u, ty = lightPos.y - t;
+      const float d = std::sqrt(tx * tx + ty * ty);
+      l = d > 0.0f ? glm::vec3(tx / d, ty / d, 0.0f) : glm::vec3(0.0f, -1.0f, 0.0f);
+      // h = (l + V) / |l + V| with V = (0, -1, 0)
+      const float hy = l.y - 1.0f, h2 = l.x * l.x + hy * hy;
+      const float inv = h2 > 0.0f ? 1.0f / std::sqrt(h2) : 0.0f;
+      h = glm::vec3(l.x * inv, hy * inv, 0.0f);
     }
-    const float ndotl = glm::dot(n, l);
+    const float ndotl = (n.x * l.x + n.y * l.y) + n.z * l.z;
     glm::vec2 w(std::max(ndotl, 0.0f), 0.0f);
     if (H == Shading::Phong)
     {
-      // R.V with V = (0, -1, 0): minus the t component of R = 2 (n.l) n - l.
-      w.y = this->Pow(std::max(-(2.0f * ndotl * n.y - l.y), 0.0f));
+      const float ndoth = (n.x * h.x + n.y * h.y) + n.z * h.z;
+      w.y = BlinnWeight(ndotl, ndoth, [this](float x) { return this->Pow(x); });
     }
     return w;
+  }
+
+  /// The fill lights' diffuse and specular sums (rgb) at index gradient g.
+  SLITLIGHT_INLINE void Fill(const FillLights& fill, const vec4a& g, vec4a& diffuse, vec4a& specular) const
+  {
+    diffuse = specular = vec4a(0.0f);
+    glm::vec3 n;
+    if (!this->Normal(g, n))
+    {
+      return;
+    }
+    for (int k = 0; k < fill.count; ++k)
+    {
+      const glm::vec3& l = fill.toLight[k];
+      const float ndotl = glm::dot(n, l);
+      diffuse += vec4a(std::max(ndotl, 0.0f) * fill.diffuse[k], 0.0f);
+      if (H == Shading::Phong)
+      {
+        const float ndoth = glm::dot(n, HalfVector(l, glm::vec3(0.0f, -1.0f, 0.0f)));
+        specular += vec4a(BlinnWeight(ndotl, ndoth, [this](float x) { return this->Pow(x); }) * fill.specular[k], 0.0f);
+      }
+    }
   }
 
   /// Phong for the samples g[0..n) at (u[k], t[k]), n a multiple of 4: the
@@ -87,6 +128,8 @@ struct Shader
     }
     const __m128 lightLanes[3] = { _mm_set1_ps(lightDir.x), _mm_set1_ps(lightDir.y),
       _mm_set1_ps(lightDir.z) };
+    const __m128 halfLanes[3] = { _mm_set1_ps(halfDir.x), _mm_set1_ps(halfDir.y), _mm_set1_ps(halfDir.z) };
+    const __m128 one = _mm_set1_ps(1.0f);
     const __m128 slitU = _mm_set1_ps(lightPos.x), slitT = _mm_set1_ps(lightPos.y);
     const Pow4Table pow4 = this->MakePow4();
     for (int k = 0; k < n; k += 4)
@@ -114,6 +157,7 @@ struct Shader
         nv[r] = _mm_xor_ps(nv[r], flip);
       }
       __m128 l[3] = { lightLanes[0], lightLanes[1], lightLanes[2] };
+      __m128 h[3] = { halfLanes[0], halfLanes[1], halfLanes[2] };
       if (Positional)
       {
         const __m128 tx = _mm_sub_ps(slitU, _mm_loadu_ps(u + k));
@@ -123,15 +167,26 @@ struct Shader
         l[0] = _mm_and_ps(away, _mm_div_ps(tx, d));
         l[1] = Select(away, _mm_div_ps(ty, d), _mm_set1_ps(-1.0f));
         l[2] = zero;
+        const __m128 hy = _mm_sub_ps(l[1], one);
+        const __m128 h2 = _mm_add_ps(_mm_mul_ps(l[0], l[0]), _mm_mul_ps(hy, hy));
+        const __m128 hInv = _mm_and_ps(_mm_cmpgt_ps(h2, zero), _mm_div_ps(one, _mm_sqrt_ps(h2)));
+        h[0] = _mm_mul_ps(l[0], hInv);
+        h[1] = _mm_mul_ps(hy, hInv);
+        h[2] = zero;
       }
       const __m128 ndotl =
         _mm_add_ps(_mm_add_ps(_mm_mul_ps(nv[0], l[0]), _mm_mul_ps(nv[1], l[1])), _mm_mul_ps(nv[2], l[2]));
       _mm_storeu_ps(wx + k, _mm_and_ps(surface, _mm_max_ps(zero, ndotl)));
       if (H == Shading::Phong)
       {
-        const __m128 rv = _mm_xor_ps(_mm_sub_ps(_mm_mul_ps(_mm_add_ps(ndotl, ndotl), nv[1]), l[1]), minus0);
-        // (no surface: 0, so that the table index stays in range)
-        _mm_storeu_ps(wy + k, _mm_and_ps(surface, this->Pow4(pow4, _mm_and_ps(surface, _mm_max_ps(zero, rv)))));
+        const __m128 ndoth =
+          _mm_add_ps(_mm_add_ps(_mm_mul_ps(nv[0], h[0]), _mm_mul_ps(nv[1], h[1])), _mm_mul_ps(nv[2], h[2]));
+        // BlinnWeight: n.l > 0 and n.h > 0.001 (no surface: 0, so that the
+        // table index stays in range)
+        const __m128 lit = _mm_and_ps(
+          surface, _mm_and_ps(_mm_cmpgt_ps(ndotl, zero), _mm_cmpgt_ps(ndoth, _mm_set1_ps(0.001f))));
+        const __m128 x = _mm_and_ps(lit, _mm_min_ps(ndoth, one));
+        _mm_storeu_ps(wy + k, _mm_and_ps(lit, this->Pow4(pow4, x)));
       }
       else
       {

@@ -11,7 +11,7 @@
 namespace slitlight
 {
 void BuildTables(vtkVolumeProperty* property, vtkPiecewiseFunction* scattering, double lo,
-  double hi, int tableSize, double step, bool shadows, Tables& tab)
+  double hi, int tableSize, double step, bool shadows, bool shade, Tables& tab)
 {
   const int n = std::max(tableSize, 2);
   tab.size = n;
@@ -72,11 +72,12 @@ void BuildTables(vtkVolumeProperty* property, vtkPiecewiseFunction* scattering, 
       tab.reflectance[3 * i + c] = static_cast<float>(aView * colour);
       tab.color[3 * i + c] = static_cast<float>(colour);
       tab.scattering[3 * i + c] =
-        static_cast<float>(scattering ? fsStep : aView * colour);
+        static_cast<float>(scattering ? fsStep : (shade ? 0.0 : aView * colour));
     }
     const float* sc = &tab.scattering[3 * i];
     tab.empty[i] = tab.viewAlpha[i] == 0.0f && tab.extinction[i] == 0.0f && sc[0] == 0.0f &&
       sc[1] == 0.0f && sc[2] == 0.0f;
+    tab.unshadedScattering = !scattering && !shade;
   }
 }
 }

@@ -13,12 +13,13 @@ namespace slitlight
  * Samples the property's transfer functions (component 0) at tableSize
  * scalars spread over the density window [lo, hi]. step is the view-ray
  * sample distance; opacities are corrected from ScalarOpacityUnitDistance
- * to it, as VTK's mappers do. scattering, when given, replaces the default
- * f_s = opacity x colour. With shadows, the light a step absorbs before it
- * scatters is accounted for (Tables::litWeight).
+ * to it, as VTK's mappers do. f_s is `scattering` when given; without
+ * it, as VTK: 0 when shaded (the light returns by reflection only) and the
+ * unshaded opacity x colour when not. With shadows, the light a step
+ * absorbs before it scatters is accounted for (Tables::litWeight).
  */
 void BuildTables(vtkVolumeProperty* property, vtkPiecewiseFunction* scattering, double lo,
-  double hi, int tableSize, double step, bool shadows, Tables& tables);
+  double hi, int tableSize, double step, bool shadows, bool shade, Tables& tables);
 }
 
 #endif

@@ -231,6 +231,7 @@ struct vtkSlitLightVolumeMapper::FrameState
   slitlight::ImageFrame pixels, frame;
   slitlight::ImageGrid grid;
   vtkLight* light = nullptr; // the slit light (null: a headlight)
+  std::vector<vtkLight*> fills; // the other switched-on lights
   bool farLight = false;     // a positional light taken as directional
   glm::dvec3 farTravel{ 0.0 };
   slitlight::Renderer kernel;
@@ -524,23 +525,35 @@ bool vtkSlitLightVolumeMapper::PerVolumeInitialization(FrameState& f)
 
 void vtkSlitLightVolumeMapper::SelectLight(FrameState& f)
 {
-  // The slit light: the renderer's first switched-on light, or a headlight.
+  // Every switched-on light shades the volume, as in VTK; one of them is the
+  // slit light, which casts shadows (SlitLightIndex).
   f.ren->UpdateLightsGeometryToFollowCamera();
-  int switchedOn = 0;
+  std::vector<vtkLight*> on;
   vtkLightCollection* lights = f.ren->GetLights();
   lights->InitTraversal();
   for (vtkLight* l = lights->GetNextItem(); l; l = lights->GetNextItem())
   {
     if (l->GetSwitch())
     {
-      f.light = f.light ? f.light : l;
-      ++switchedOn;
+      on.push_back(l);
     }
   }
-  if (switchedOn > 1 && !this->WarnedLights)
+  const int slit = this->ChooseSlitLight(on);
+  for (int k = 0; k < static_cast<int>(on.size()); ++k)
   {
-    vtkWarningMacro("The slit light is the renderer's first switched-on light; the other "
-      << switchedOn - 1 << " are not used.");
+    if (k == slit)
+    {
+      f.light = on[k];
+    }
+    else
+    {
+      f.fills.push_back(on[k]);
+    }
+  }
+  if (static_cast<int>(f.fills.size()) > slitlight::FillLights::Max && !this->WarnedLights)
+  {
+    vtkWarningMacro("Only " << slitlight::FillLights::Max + 1 << " of the renderer's " << on.size()
+                            << " switched-on lights are used.");
     this->WarnedLights = true;
   }
   if (f.property->HasGradientOpacity(0) && !f.property->GetDisableGradientOpacity(0) &&
@@ -715,6 +728,30 @@ bool vtkSlitLightVolumeMapper::PerSubVolumeInitialization(FrameState& f)
   return true;
 }
 
+int vtkSlitLightVolumeMapper::ChooseSlitLight(const std::vector<vtkLight*>& on) const
+{
+  const int n = static_cast<int>(on.size());
+  if (this->SlitLightIndex >= 0)
+  {
+    return std::min(this->SlitLightIndex, n - 1);
+  }
+  // A headlight's shadows are hidden behind what casts them: prefer a
+  // positional light, then a scene light, then a camera light.
+  for (auto wanted : { 0, 1, 2 })
+  {
+    for (int k = 0; k < n; ++k)
+    {
+      vtkLight* l = on[k];
+      if ((wanted == 0 && l->GetPositional()) || (wanted == 1 && l->LightTypeIsSceneLight()) ||
+        (wanted == 2 && l->LightTypeIsCameraLight()))
+      {
+        return k;
+      }
+    }
+  }
+  return n > 0 ? 0 : -1;
+}
+
 void vtkSlitLightVolumeMapper::SetUpKernelLight(FrameState& f)
 {
   slitlight::Renderer& kernel = f.kernel;
@@ -722,10 +759,10 @@ void vtkSlitLightVolumeMapper::SetUpKernelLight(FrameState& f)
   {
     bool offPlane = false;
     kernel.light = slitlight::PlaneLight(f.frame, f.light, offPlane);
-    if (offPlane && !this->WarnedDirectionalOffPlane)
+    if (offPlane && this->Shadows && !this->WarnedDirectionalOffPlane)
     {
-      vtkWarningMacro("The directional light leaves the slice planes; its direction is "
-                      "projected onto them (the slit light is parallel to the view-up).");
+      vtkWarningMacro("The directional light leaves the slice planes: its shadows are cast along "
+                      "its direction projected onto them (the slit light is parallel to the view-up).");
       this->WarnedDirectionalOffPlane = true;
     }
   }
@@ -733,7 +770,13 @@ void vtkSlitLightVolumeMapper::SetUpKernelLight(FrameState& f)
   {
     kernel.light = slitlight::Headlight();
   }
-  kernel.light.ambient = kernel.light.color * static_cast<float>(f.property->GetAmbient(0));
+  this->SetUpFillLights(f);
+  if (!f.shade && !this->ScatteringFunction)
+  {
+    // VTK's unshaded opacity x colour: lit by the slit light's transmittance
+    // alone, so that with shadows off it is VTK's image.
+    kernel.light.color = glm::vec3(1.0f);
+  }
   if (f.farLight)
   {
     // (see SelectLight)
@@ -741,6 +784,37 @@ void vtkSlitLightVolumeMapper::SetUpKernelLight(FrameState& f)
     const glm::dvec2 inPlane(glm::dot(f.farTravel, f.frame.right), glm::dot(f.farTravel, f.frame.dop));
     kernel.light.direction =
       glm::length(inPlane) > 0.0 ? inPlane / glm::length(inPlane) : glm::dvec2(0.0, 1.0);
+  }
+}
+
+void vtkSlitLightVolumeMapper::SetUpFillLights(FrameState& f)
+{
+  // As vtkEncodedGradientShader: the ambient term is Ambient x each light's
+  // intensity x ambient colour (vtkLight's default ambient colour is black),
+  // and every other light is directional, from its position to its focal point.
+  slitlight::Renderer& kernel = f.kernel;
+  glm::dvec3 ambient(0.0);
+  std::vector<vtkLight*> all(f.fills);
+  if (f.light)
+  {
+    all.push_back(f.light);
+  }
+  for (vtkLight* l : all)
+  {
+    double rgb[3];
+    l->GetAmbientColor(rgb);
+    ambient += slitlight::LightColor(rgb, l->GetIntensity());
+  }
+  kernel.light.ambient = f.shade ? glm::vec3(ambient * f.property->GetAmbient(0)) : glm::vec3(0.0f);
+  slitlight::FillLights& fill = kernel.fill;
+  fill.count = 0;
+  for (vtkLight* l : f.fills)
+  {
+    if (!f.shade || fill.count == slitlight::FillLights::Max)
+    {
+      break;
+    }
+    slitlight::FillLightOf(f.frame, l, fill);
   }
 }
 
@@ -753,12 +827,12 @@ void vtkSlitLightVolumeMapper::UpdateTables(FrameState& f)
   const std::array<double, 8> tablesKey = { static_cast<double>(f.property->GetMTime()),
     this->ScatteringFunction ? static_cast<double>(this->ScatteringFunction->GetMTime()) : -1.0,
     f.window[0], f.window[1], f.step, static_cast<double>(this->LookupTableSize),
-    static_cast<double>(this->Shadows != 0),
+    static_cast<double>(this->Shadows != 0) + 2.0 * f.shade,
     static_cast<double>(reinterpret_cast<uintptr_t>(this->ScatteringFunction)) };
   if (tablesKey != impl.tablesKey || impl.tablesProperty != f.property)
   {
     slitlight::BuildTables(f.property, this->ScatteringFunction, f.window[0], f.window[1],
-      this->LookupTableSize, f.step, this->Shadows != 0, impl.tables);
+      this->LookupTableSize, f.step, this->Shadows != 0, f.shade, impl.tables);
     impl.tablesKey = tablesKey;
     impl.tablesProperty = f.property;
     ++impl.tablesGeneration;

@@ -17,17 +17,26 @@
  *
  * - Absorption f_a: the scalar opacity, corrected for the step length with
  *   ScalarOpacityUnitDistance. It shadows the light and attenuates view rays.
- * - Scattering f_s: opacity x colour by default, so that with Shadows and
- *   Shade off the image is VTK's emission-absorption compositing. An explicit
- *   ScatteringFunction (scalar units -> [0, 1], grey) overrides it; it is
+ * - Scattering f_s: none by default, as in VTK: a shaded sample returns the
+ *   light by reflection only, an unshaded one its opacity x colour (lit by
+ *   the slit light's transmittance alone, so that with Shadows off the image
+ *   is VTK's). An explicit ScatteringFunction (scalar units -> [0, 1], grey:
+ *   the paper's f_s) adds isotropic scattering of the slit light; it is
  *   scaled by SampleDistance / ScalarOpacityUnitDistance so that refining the
  *   step converges.
- * - Reflection: with the property's Shade on, Diffuse * (n.L) and
- *   Specular * (R.V)^SpecularPower, both times the opacity; Ambient adds an
- *   unshadowed Ambient * opacity * colour (the paper's I_a = 0 is Ambient 0).
- * - Light: the renderer's first switched-on vtkLight, or a directional
- *   headlight when there is none. Positional lights are slits through their
- *   position; directional lights are projected onto the slice planes.
+ * - Reflection, with the property's Shade on, as vtkFixedPointVolumeRayCastMapper
+ *   shades: opacity x (colour x (Ambient x the lights' ambient colours +
+ *   Diffuse x light diffuse colour x max(N.L, 0)) + Specular x light specular
+ *   colour x (N.H)^SpecularPower) (Blinn's half vector, where N.L > 0), summed
+ *   over every switched-on light, each times its intensity. With Shadows on
+ *   the slit light's diffuse and specular terms (and f_s) are attenuated by
+ *   its transmittance; ambient and the other lights' terms are unshadowed.
+ *   The paper's model is an explicit f_s with Ambient 0.
+ * - Lights: every switched-on vtkLight, or a directional headlight when there
+ *   is none; one of them is the slit light (SlitLightIndex). A positional slit
+ *   light is a slit through its position; a directional one casts its shadows
+ *   along its direction projected onto the slice planes but shades with its
+ *   own direction. The other lights are directional, as in VTK's CPU mappers.
  *
  * RenderToImage() renders without any OpenGL context; Render() draws the
  * same image into the render window. Both raise StartEvent, ProgressEvent
@@ -53,8 +62,10 @@
 #include "vtkVolumeMapper.h"
 
 #include <memory> // For std::unique_ptr
+#include <vector> // For std::vector
 
 class vtkDataArray;
+class vtkLight;
 class vtkImageData;
 class vtkVolumeProperty;
 class vtkPiecewiseFunction;
@@ -93,6 +104,19 @@ public:
   vtkSetMacro(Shadows, vtkTypeBool);
   vtkGetMacro(Shadows, vtkTypeBool);
   vtkBooleanMacro(Shadows, vtkTypeBool);
+  ///@}
+
+  ///@{
+  /**
+   * Which of the renderer's switched-on lights is the slit light, the one
+   * that casts shadows: its index among them, or -1 (the default): the
+   * first positional light, else the first scene light, else the first
+   * camera light, else the first (a headlight's shadows are hidden behind
+   * what casts them). Every other switched-on light shades the volume too,
+   * unshadowed, as VTK's mappers do.
+   */
+  vtkSetClampMacro(SlitLightIndex, int, -1, VTK_INT_MAX);
+  vtkGetMacro(SlitLightIndex, int);
   ///@}
 
   ///@{
@@ -356,6 +380,7 @@ protected:
   ~vtkSlitLightVolumeMapper() override;
 
   vtkTypeBool Shadows = 1;
+  int SlitLightIndex = -1;
   double SampleDistance = 0.0;
   double TerminationThreshold = 0.002;
   int LookupTableSize = 4096;
@@ -418,6 +443,8 @@ protected:
   bool UpdateReslice(FrameState& f);
   bool CheckSamplesPerRay(FrameState& f);
   void SetUpKernelLight(FrameState& f);
+  void SetUpFillLights(FrameState& f);
+  int ChooseSlitLight(const std::vector<vtkLight*>& switchedOn) const;
   void UpdateTables(FrameState& f);
   bool SetUpVolume(FrameState& f);
   void SetUpDepth(FrameState& f);

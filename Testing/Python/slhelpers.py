@@ -112,3 +112,16 @@ def flat_plate(ren, origin, point1, point2, colour=(0.2, 0.8, 0.3)):
     actor.GetProperty().LightingOff()
     ren.AddActor(actor)
     return actor
+
+
+def paper_scattering(mapper, fs=1.0):
+    """The paper's constant f_s (per ScalarOpacityUnitDistance), so that the
+    slit light returns light where nothing reflects it (VTK's model without
+    it: shaded samples return light by reflection only)."""
+    from vtkmodules.vtkCommonDataModel import vtkPiecewiseFunction
+
+    f = vtkPiecewiseFunction()
+    f.AddPoint(-1e30, fs)
+    f.AddPoint(1e30, fs)
+    mapper.SetScatteringFunction(f)
+    return f

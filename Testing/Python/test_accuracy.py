@@ -198,7 +198,7 @@ def test_empty_space_skipping_is_exact(view):
     assert sc.mapper.GetLastRenderWasDirect() == (not resliced)
     off = sc.render(balanced, EmptySpaceSkipping=0, ResliceObliqueViews=reslice)
     assert np.array_equal(on, off), f"{np.abs(on - off).max():.3g} apart"
-    assert (on[..., :3].max(axis=2) > 0.05).mean() > 0.2  # something to skip around
+    assert (on[..., :3].max(axis=2) > 0.05).mean() > 0.1  # something to skip around
 
 
 def test_double_accumulation_changes_balanced_very_little(scene):

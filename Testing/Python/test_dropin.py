@@ -337,7 +337,7 @@ def test_settings_not_used_yet_are_named_once():
     s.vol.GetProperty().SetGradientOpacity(g)
     s.render()
     s.render()
-    assert len(warnings) == 2  # the second light, the gradient opacity: once each
+    assert len(warnings) == 1  # the gradient opacity, once (every light is used: no warning)
 
 
 ROT90Z = (0.0, -1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0)  # index x -> physical +y, index y -> physical -x

@@ -39,19 +39,9 @@ AMBIENT_UNSHADED = "Shade off still adds the Ambient term (FP and GPU ignore the
 SHADED = "shaded image 1.7-3.8x brighter than FP (ambient/diffuse/specular combination differs)"
 ONE_LIGHT = "only the first light is used (vtkLightKit: image ~0.66x FP)"
 XFAIL = {
-    "headsq CT-Bone shade headlight": SHADED,
-    "headsq CT-Muscle shade lightkit": ONE_LIGHT,
-    "headsq CT-Bone noshade": AMBIENT_UNSHADED,
-    "headmr MR-Default shade headlight": SHADED,
-    "headmr MR-Default shade side45": SHADED,
-    "headmr MR-Default noshade": AMBIENT_UNSHADED,
-    "headmr MR-MIP-like ramp composite": AMBIENT_UNSHADED,
-    "phantom64 CT-Soft-Tissue shade headlight": SHADED,
-    "phantom64 CT-Bone noshade": AMBIENT_UNSHADED,
-    "sphere white shade headlight": SHADED,
-    "sphere white shade side45": SHADED,
-    "sphere colour s.5 p40 coloured-light": SHADED,
-    "sphere colour semi noshade u3": AMBIENT_UNSHADED,
+    # measured after the shading model became VTK's (bench/fidelity.py --size 128):
+    # brightness 0.87 of FP (GPU: 1.28); the opaque scenes with vtkLightKit are within 3%.
+    "sphere white semi shade lightkit": "semi-transparent sphere under vtkLightKit: 0.87x FP's brightness",
 }
 
 FAST = [sc for sc in F.scene_list() if sc["fast"]]

@@ -113,7 +113,8 @@ def test_resliced_path_agrees_with_the_direct_path():
 
 
 def test_constant_volume_with_shading_has_no_reflection_and_no_nan():
-    # A zero gradient gives no reflection (and never NaN), only scattering.
+    # A zero gradient gives no reflection (and never NaN): as in VTK, a shaded
+    # sample without a normal returns only the ambient term (0 here).
     a = np.full((8, 8, 8), 0.7, np.float32)
     prop = step_property(threshold=0.5, opacity=0.3, shade=True)
     prop.SetSpecular(1.0)
@@ -123,5 +124,7 @@ def test_constant_volume_with_shading_has_no_reflection_and_no_nan():
     prop.SetShade(0)
     m.Modified()
     flat, _, _ = render(volume_from_array(a), prop, 16, 16)
-    # Interior pixels see no gradient: shaded equals unshaded there.
-    np.testing.assert_allclose(img[5:11, 5:11], flat[5:11, 5:11], rtol=1e-6)
+    # Interior pixels see no gradient: black where shaded, not where unshaded.
+    assert (img[5:11, 5:11, :3] == 0.0).all()
+    assert (flat[5:11, 5:11, :3] > 0.1).all()
+    np.testing.assert_array_equal(img[..., 3], flat[..., 3])  # the same absorption

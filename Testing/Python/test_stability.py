@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 from vtkmodules.vtkCommonDataModel import vtkPiecewiseFunction
 
-from slhelpers import Scene, step_property, volume_from_array
+from slhelpers import Scene, paper_scattering, step_property, volume_from_array
 from test_bad_input import Errors
 from test_physics import directional, edges, positional, shadow_scene, symmetric_volume
 
@@ -157,9 +157,9 @@ def face_scene(shade=True):
 @pytest.mark.parametrize("degrees", [0.0, 30.0])
 def test_phong_terms_at_a_face_match_the_closed_form(degrees, power):
     # The first sample is opaque, lit with intensity 1 (of which an opaque
-    # step keeps half, 1 - a/2), of normal n = -y: pixel = (f_s + Diffuse n.L
-    # + Specular (R.V)^power) / 2 = (1 + D cos(th) + S cos(th)^power) / 2
-    # (the viewer looks along -n, so R.V = n.L).
+    # step keeps half, 1 - a/2), of normal n = -y: pixel = (Diffuse n.L +
+    # Specular (n.h)^power) / 2 = (D cos(th) + S cos(th / 2)^power) / 2, VTK's
+    # terms (the viewer looks along -n, so Blinn's half vector h is th / 2 from n).
     th = math.radians(degrees)
     s = face_scene()
     directional(s.ren, (math.sin(th), math.cos(th), 0.0))
@@ -170,14 +170,15 @@ def test_phong_terms_at_a_face_match_the_closed_form(degrees, power):
             prop.SetDiffuse(d)
             prop.SetSpecular(sp)
             img = s.render()
-            expected = 0.5 * (1.0 + d * math.cos(th) + sp * math.cos(th) ** power)
+            expected = 0.5 * (d * math.cos(th) + sp * math.cos(th / 2.0) ** power)
             # columns whose light came in through empty space only
             np.testing.assert_allclose(img[:, 6:, 0], expected, rtol=1e-5, atol=1e-6)
 
 
 def test_grazing_light_adds_no_diffuse_and_no_specular():
-    # Light exactly along the face (n.L = 0, R.V = 0): Diffuse and Specular
-    # (power > 0) change nothing; power 0 makes (R.V)^0 = 1, never NaN.
+    # Light exactly along the face (n.L = 0): Diffuse and Specular change
+    # nothing, whatever the power (VTK adds specular only where n.L > 0), and
+    # power 0 gives no NaN.
     s = face_scene()
     directional(s.ren, (1.0, 0.0, 0.0))
     prop = s.vol.GetProperty()
@@ -192,7 +193,7 @@ def test_grazing_light_adds_no_diffuse_and_no_specular():
     prop.SetSpecularPower(0.0)
     with_one = s.render()
     assert np.isfinite(with_one).all()
-    np.testing.assert_allclose(with_one[..., 0] - base[..., 0], base[..., 0], atol=1e-6)
+    np.testing.assert_array_equal(with_one, base)
 
 
 def test_one_voxel_spike_is_symmetric_and_finite():
@@ -204,6 +205,7 @@ def test_one_voxel_spike_is_symmetric_and_finite():
     prop.SetSpecular(1.0)
     prop.SetSpecularPower(10000.0)
     s = Scene(volume_from_array(a), prop, 15, 15)
+    s.mapper.SetSampleDistance(0.25)  # samples between the voxels, where the gradient is not 0
     img = s.render()  # the headlight
     assert img[..., 0].max() > 0.1
     np.testing.assert_allclose(img, img[:, ::-1], atol=1e-6)
@@ -238,6 +240,7 @@ def test_light_exactly_on_voxel_centres_is_continuous(where, position):
     def render(offset):
         prop = step_property(threshold=0.29, opacity=0.3, unit=1.0, shade=True)
         s = Scene(symmetric_volume(), prop, 48, 16)
+        paper_scattering(s.mapper)
         positional(s.ren, (position[0] + offset, position[1] + offset, position[2]))
         return s.render()
 
@@ -305,6 +308,7 @@ def test_symmetric_light_stays_symmetric_at_any_light_ray_spacing(spacing):
     for y in (-20.0, 60.0):  # in front, behind
         s = Scene(symmetric_volume(), step_property(threshold=0.3, opacity=0.3, unit=1.0, shade=True), 48, 16)
         s.mapper.SetLightRaySpacing(spacing)
+        paper_scattering(s.mapper)
         positional(s.ren, (s.centre[0], y, 6.0))
         img = s.render()
         assert img[..., 0].max() > 0.05
@@ -336,6 +340,7 @@ def test_light_from_the_side_decays_across_the_columns():
 
 def test_intensity_zero_is_black_and_huge_intensities_stay_linear_then_saturate():
     s = shadow_scene()
+    paper_scattering(s.mapper)  # (unshaded, VTK's colour is the light's transmittance alone)
     light = directional(s.ren, (0.3, 1.0, 0.0))
     one = s.render()
     light.SetIntensity(0.0)
