@@ -299,6 +299,7 @@ enum class Blend
 struct Options
 {
   Blend blend = Blend::Composite;
+  double averageRange[2] = { -1e300, 1e300 }; // average blend: the densities averaged
   bool shadows = true;        // absorption of the incident light (ABSORP_PATH1)
   bool shade = false;         // Phong reflection
   float termination = 0.0f;   // a column stops when its transmittance falls below this

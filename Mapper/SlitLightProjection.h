@@ -18,12 +18,18 @@ struct Projection
   double acc;            // the maximum, minimum or sum of the densities
   glm::dvec3 sum{ 0.0 }; // additive: the summed emission
   double alphaSum = 0.0; // additive: the summed opacity
-  int n = 0;             // samples inside the volume
+  int n = 0;             // samples inside the volume (average: inside the range)
+  double lo = -1e300, hi = 1e300; // average: the densities averaged
 
-  explicit Projection(Blend b)
-    : blend(b)
-    , acc(b == Blend::Minimum ? 2.0 : b == Blend::Maximum ? -1.0 : 0.0)
+  explicit Projection(const Options& o)
+    : blend(o.blend)
+    , acc(o.blend == Blend::Minimum ? 2.0 : o.blend == Blend::Maximum ? -1.0 : 0.0)
   {
+    if (o.blend == Blend::Average)
+    {
+      lo = o.averageRange[0];
+      hi = o.averageRange[1];
+    }
   }
 
   /// A sample of density d (< 0: outside, not counted); step(idx) gives the
@@ -31,7 +37,7 @@ struct Projection
   template <typename StepFn>
   void Add(const Tables& tab, float d, StepFn step)
   {
-    if (d < 0.0f)
+    if (d < 0.0f || !(d >= lo && d <= hi))
     {
       return;
     }
@@ -89,7 +95,7 @@ inline void Renderer::Project(const detail::Plane& plane, const glm::dvec3& base
   auto step = [&](int idx) { return detail::FromTables(*tab, idx); };
   for (int i = iLo; i <= iHi; ++i)
   {
-    detail::Projection ray(opt.blend);
+    detail::Projection ray(opt);
     for (int k = s.colFirst[i]; k <= s.colLast[i]; ++k)
     {
       const glm::dvec3 p = this->At(base, i * view.du, view.tMin + k * view.dt);
@@ -110,7 +116,7 @@ inline void Renderer::FanProject(const Fan& fan, float* out, Scratch& s) const
     const double sl = f.slope0 + i * f.slopeStep;
     const double ds = this->FanStep(f, i);
     auto step = [&](int idx) { return detail::StepSample(*tab, idx, ds); };
-    detail::Projection ray(opt.blend);
+    detail::Projection ray(opt);
     for (int k = s.colFirst[i]; k <= s.colLast[i]; ++k)
     {
       const double t = f.tMin + k * view.dt;

@@ -463,9 +463,19 @@ void vtkSlitLightVolumeMapper::SetUpLevelOfDetail(FrameState& f)
   // InteractiveSampleDistance and adapts the pixel spacing to the allocated
   // time, and a still render is full quality; with it off, every render
   // takes SampleDistance and ImageSampleDistance.
-  double step = this->SampleDistance > 0.0 ? this->SampleDistance : f.minSpacing / this->SamplesPerVoxel;
   const double allocated = f.vol->GetAllocatedRenderTime();
   const bool interactive = allocated < 1.0 && this->AutoAdjustSampleDistances;
+  if (this->LockSampleDistanceToInputSpacing)
+  {
+    // As the fixed-point mapper: the ivars themselves (no Modified()).
+    double spacing[3];
+    int extent[6];
+    f.input->GetSpacing(spacing);
+    f.input->GetExtent(extent);
+    this->SampleDistance = this->SpacingAdjustedSampleDistance(spacing, extent);
+    this->InteractiveSampleDistance = 2.0 * this->SampleDistance;
+  }
+  double step = this->SampleDistance > 0.0 ? this->SampleDistance : f.minSpacing / this->SamplesPerVoxel;
   double imageStep = this->ImageSampleDistance;
   if (interactive)
   {
@@ -505,6 +515,7 @@ bool vtkSlitLightVolumeMapper::PerVolumeInitialization(FrameState& f)
   kernel.opt.doubleAccumulation = this->DoubleAccumulation || this->DoublePrecision;
   kernel.opt.exactPow = this->DoublePrecision != 0;
   kernel.opt.lightRaySpacing = this->LightRaySpacing;
+  this->SetUpAverageRange(f);
   f.view.width = f.grid.width;
   f.view.height = f.grid.height;
   f.view.dt = f.step;
@@ -520,6 +531,17 @@ bool vtkSlitLightVolumeMapper::PerVolumeInitialization(FrameState& f)
     }
   }
   return this->ChoosePlanes(f) && this->CheckSamplesPerRay(f);
+}
+
+void vtkSlitLightVolumeMapper::SetUpAverageRange(FrameState& f)
+{
+  // The range in scalar units, through the density window's linear map (a
+  // scalar the window clamps compares as the window's end).
+  const double lo = std::min(this->AverageIPScalarRange[0], this->AverageIPScalarRange[1]);
+  const double hi = std::max(this->AverageIPScalarRange[0], this->AverageIPScalarRange[1]);
+  const double width = f.window[1] > f.window[0] ? f.window[1] - f.window[0] : 1.0;
+  f.kernel.opt.averageRange[0] = (lo - f.window[0]) / width;
+  f.kernel.opt.averageRange[1] = (hi - f.window[0]) / width;
 }
 
 void vtkSlitLightVolumeMapper::SelectLight(FrameState& f)
@@ -894,13 +916,40 @@ void vtkSlitLightVolumeMapper::FinishImage(FrameState& f)
   {
     slitlight::ParallelFor(this->NumberOfThreads, 0, 4 * static_cast<vtkIdType>(width) * height, 65536,
       [&](vtkIdType b, vtkIdType e) { slitlight::MakeFinite(out, b, e); });
+  }
+  else
+  {
+    impl.resampleColumns.SetUp(f.grid, width);
+    slitlight::ParallelFor(this->NumberOfThreads, 0, height, 16, [&](vtkIdType b, vtkIdType e) {
+      slitlight::Resample(impl.coarse.data(), f.grid, impl.resampleColumns, out, width, static_cast<int>(b),
+        static_cast<int>(e));
+    });
+  }
+  this->ApplyFinalColorWindowLevel(f);
+}
+
+void vtkSlitLightVolumeMapper::ApplyFinalColorWindowLevel(FrameState& f)
+{
+  // vtkFixedPointVolumeRayCastMapper::ApplyFinalColorWindowLevel on its
+  // premultiplied colours: c * scale + bias * alpha, clamped to [0, 1].
+  if (this->FinalColorWindow == 1.0f && this->FinalColorLevel == 0.5f)
+  {
     return;
   }
-  impl.resampleColumns.SetUp(f.grid, width);
-  slitlight::ParallelFor(this->NumberOfThreads, 0, height, 16, [&](vtkIdType b, vtkIdType e) {
-    slitlight::Resample(impl.coarse.data(), f.grid, impl.resampleColumns, out, width, static_cast<int>(b),
-      static_cast<int>(e));
-  });
+  const float scale = 1.0f / this->FinalColorWindow;
+  const float bias = 0.5f - this->FinalColorLevel / this->FinalColorWindow;
+  float* out = this->Impl->rgba->GetPointer(0);
+  slitlight::ParallelFor(this->NumberOfThreads, 0, static_cast<vtkIdType>(f.width) * f.height, 65536,
+    [&](vtkIdType b, vtkIdType e) {
+      for (vtkIdType p = b; p < e; ++p)
+      {
+        float* px = out + 4 * p;
+        for (int c = 0; c < 3; ++c)
+        {
+          px[c] = std::min(std::max(px[c] * scale + bias * px[3], 0.0f), 1.0f);
+        }
+      }
+    });
 }
 
 vtkDataArray* vtkSlitLightVolumeMapper::SelectScalars(vtkImageData* input,
@@ -1201,4 +1250,7 @@ void vtkSlitLightVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "MinimumImageSampleDistance: " << this->MinimumImageSampleDistance << "\n";
   os << indent << "MaximumImageSampleDistance: " << this->MaximumImageSampleDistance << "\n";
   os << indent << "AutoAdjustSampleDistances: " << this->AutoAdjustSampleDistances << "\n";
+  os << indent << "LockSampleDistanceToInputSpacing: " << this->LockSampleDistanceToInputSpacing << "\n";
+  os << indent << "FinalColorWindow: " << this->FinalColorWindow << "\n";
+  os << indent << "FinalColorLevel: " << this->FinalColorLevel << "\n";
 }

@@ -36,7 +36,9 @@
  *
  * Blend modes: composite (the paper's model), maximum, minimum and average
  * intensity (the density along the ray mapped through the transfer
- * functions, unlit) and additive (the sum of opacity x colour, unlit);
+ * functions, unlit; the average takes only the samples whose interpolated
+ * scalar lies in vtkVolumeMapper's AverageIPScalarRange, and a ray with none
+ * stays empty, as VTK's GPU mapper) and additive (the sum of opacity x colour, unlit);
  * the others are refused with an error. Every mode is exact for parallel
  * and perspective cameras.
  *
@@ -303,6 +305,35 @@ public:
 
   ///@{
   /**
+   * As vtkFixedPointVolumeRayCastMapper (default off): each render sets
+   * SampleDistance to vtkVolumeMapper::SpacingAdjustedSampleDistance of the
+   * input's spacing and extent (half the mean spacing, less below 100^3
+   * voxels) and InteractiveSampleDistance to twice that, and samples at
+   * SampleDistance (still) or InteractiveSampleDistance (interactive, with
+   * AutoAdjustSampleDistances on). GetLastSampleDistance says which.
+   */
+  vtkSetClampMacro(LockSampleDistanceToInputSpacing, vtkTypeBool, 0, 1);
+  vtkGetMacro(LockSampleDistanceToInputSpacing, vtkTypeBool);
+  vtkBooleanMacro(LockSampleDistanceToInputSpacing, vtkTypeBool);
+  ///@}
+
+  ///@{
+  /**
+   * Window / level applied to the final colour, as
+   * vtkFixedPointVolumeRayCastMapper (defaults 1 and 0.5: unchanged): each
+   * premultiplied colour channel c of a pixel of opacity a becomes
+   * clamp(c / window + (0.5 - level / window) * a, 0, 1); the opacity stays.
+   * A negative window inverts. Applied to RenderToImage()'s image and to
+   * what Render() draws.
+   */
+  vtkSetMacro(FinalColorWindow, float);
+  vtkGetMacro(FinalColorWindow, float);
+  vtkSetMacro(FinalColorLevel, float);
+  vtkGetMacro(FinalColorLevel, float);
+  ///@}
+
+  ///@{
+  /**
    * The sample distance and image sample distance the last render used.
    */
   vtkGetMacro(LastSampleDistance, double);
@@ -376,6 +407,9 @@ protected:
   double MinimumImageSampleDistance = 1.0;
   double MaximumImageSampleDistance = 10.0;
   vtkTypeBool AutoAdjustSampleDistances = 1;
+  vtkTypeBool LockSampleDistanceToInputSpacing = 0;
+  float FinalColorWindow = 1.0f;
+  float FinalColorLevel = 0.5f;
   double LastSampleDistance = 0.0;
   double LastImageSampleDistance = 1.0;
   bool LastInteractive = false;
@@ -422,6 +456,10 @@ protected:
   bool SetUpVolume(FrameState& f);
   void SetUpDepth(FrameState& f);
   void FinishImage(FrameState& f);
+  /// FinalColorWindow / FinalColorLevel on the finished image.
+  void ApplyFinalColorWindowLevel(FrameState& f);
+  /// AverageIPScalarRange in densities (the window's linear map), sorted.
+  void SetUpAverageRange(FrameState& f);
   ///@}
   /// RenderImage, with running out of memory reported as an error.
   vtkImageData* RenderImageOrError(vtkRenderer* ren, vtkVolume* vol, const float* depth);
