@@ -33,6 +33,7 @@
 #include "vtkVolumeProperty.h"
 
 #include <array>
+#include <string>
 #include <limits>
 #include <new>
 #if defined(__SSE2__) || defined(_M_X64)
@@ -545,6 +546,22 @@ void vtkSlitLightVolumeMapper::SetUpAverageRange(FrameState& f)
   f.kernel.opt.averageRange[1] = (hi - f.window[0]) / width;
 }
 
+namespace
+{
+/// vtkFixedPointVolumeRayCastMapper's rule: a gradient opacity function
+/// counts unless it is disabled or constant 1 (VTK's mappers store such a
+/// function in every property they render: HasGradientOpacity is then true).
+bool UsesGradientOpacity(vtkVolumeProperty* property)
+{
+  if (!property->HasGradientOpacity(0) || property->GetDisableGradientOpacity(0))
+  {
+    return false;
+  }
+  vtkPiecewiseFunction* g = property->GetStoredGradientOpacity(0);
+  return g && (std::string(g->GetType()) != "Constant" || g->GetValue(0.0) != 1.0);
+}
+}
+
 void vtkSlitLightVolumeMapper::SelectLight(FrameState& f)
 {
   // Every switched-on light shades the volume, as in VTK; one of them is the
@@ -578,8 +595,7 @@ void vtkSlitLightVolumeMapper::SelectLight(FrameState& f)
                             << " switched-on lights are used.");
     this->WarnedLights = true;
   }
-  if (f.property->HasGradientOpacity(0) && !f.property->GetDisableGradientOpacity(0) &&
-    !this->WarnedGradientOpacity)
+  if (UsesGradientOpacity(f.property) && !this->WarnedGradientOpacity)
   {
     vtkWarningMacro("Gradient opacity is not supported yet: it is ignored.");
     this->WarnedGradientOpacity = true;

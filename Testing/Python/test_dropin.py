@@ -408,3 +408,28 @@ def test_cropping_keeps_the_voxels_vtk_keeps_with_a_flipping_direction_matrix():
     rows = np.nonzero(a[:, cols[len(cols) // 2], 3] > 1e-4)[0]
     assert min(s.pixel_z(j) for j in rows) == pytest.approx(voxels[4], abs=0.5)
     assert max(s.pixel_z(j) for j in rows) == pytest.approx(voxels[5], abs=0.5)
+
+
+def test_a_constant_one_gradient_opacity_warns_nothing():
+    # VTK's mappers store a constant-1 gradient opacity in every property they
+    # render (presets carry one too): as the fixed-point mapper, no gradient
+    # opacity, no warning; a ramp warns once.
+    from vtkmodules.vtkCommonDataModel import vtkPiecewiseFunction
+
+    s = Scene(volume_from_array(ball_image()), step_property(threshold=0.3, opacity=0.3), 32, 32)
+    warnings = []
+    s.mapper.AddObserver(vtkCommand.WarningEvent, lambda o, e: warnings.append(e))
+    one = vtkPiecewiseFunction()
+    one.AddPoint(0.0, 1.0)
+    one.AddPoint(255.0, 1.0)
+    s.vol.GetProperty().SetGradientOpacity(one)
+    s.render()
+    s.vol.GetProperty().GetGradientOpacity()  # (what VTK's mappers call)
+    s.render()
+    assert not warnings
+    ramp = vtkPiecewiseFunction()
+    ramp.AddPoint(0.0, 0.0)
+    ramp.AddPoint(10.0, 1.0)
+    s.vol.GetProperty().SetGradientOpacity(ramp)
+    s.render()
+    assert len(warnings) == 1
