@@ -19,9 +19,9 @@ from .reading import VolumeWarning, best_error, caught_messages, warnings_of
 
 PROG = "slitlight"
 
-#: The default scattering constant f_s: the default phantom scene is lit
-#: without going black or saturating (its 99th percentile stays below 1).
-DEFAULT_SCATTERING = 0.05
+#: No scattering function by default: VTK's shading (the paper's constant
+#: f_s is --scattering C; 0.05 lights the phantom without saturating it).
+DEFAULT_SCATTERING = None
 #: The default light travels this many degrees off the view direction,
 #: towards the viewer's right (it comes from the front left), in the slice planes.
 DEFAULT_LIGHT_DEGREES = 30.0
@@ -135,7 +135,8 @@ def build_parser():
     render.add_argument("--absorption", choices=("linear",), default="linear",
                         help="absorption function f_a: linear, f_a(d) = d over the window (default)")
     render.add_argument("--scattering", type=_unit_interval, default=DEFAULT_SCATTERING, metavar="C",
-                        help=f"constant scattering function f_s = C in [0, 1] (default {DEFAULT_SCATTERING:g})")
+                        help="the paper's constant scattering function f_s = C in [0, 1] "
+                             "(default: none, VTK's shading)")
     render.add_argument("--window", nargs=2, type=_finite, metavar=("LO", "HI"),
                         help="density window in scalar units (default: soft tissue for the phantom, "
                         "the scalar range for a file)")
@@ -200,6 +201,20 @@ def default_light_direction(cam, degrees=DEFAULT_LIGHT_DEGREES):
     return tuple(math.cos(a) * dop[i] + math.sin(a) * right[i] for i in range(3))
 
 
+def finite_range(image):
+    """The scalars' range over their finite values, as the mapper's default
+    window (NaN and Inf voxels count as its minimum); (0, 0) when none is."""
+    import numpy as np
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+
+    scalars = image.GetPointData().GetScalars() or image.GetCellData().GetScalars()
+    if scalars is None:
+        return image.GetScalarRange()
+    values = vtk_to_numpy(scalars)
+    values = values[np.isfinite(values)] if values.dtype.kind == "f" else values
+    return (float(values.min()), float(values.max())) if values.size else (0.0, 0.0)
+
+
 def build_scene(args):
     """(renderer, render window, volume, mapper) set up as the render command's
     options say; the window keeps the renderer alive and is never shown."""
@@ -210,13 +225,18 @@ def build_scene(args):
         window = scenes.PHANTOM_SOFT_TISSUE
     else:
         image = load_input(args.input)
-        window = image.GetScalarRange()
+        window = finite_range(image)
     if args.window is not None:
         window = tuple(args.window)
         if not window[1] > window[0]:
             raise CliError(f"--window: HI must be greater than LO, not {window[0]:g} {window[1]:g}")
     elif not window[1] > window[0]:
-        window = (window[0], window[0] + 1.0)  # a constant volume
+        # a constant volume: its value mid-window, a half-opaque slab, unshaded
+        # (no gradient: shaded, VTK's model returns no light from it)
+        window = (window[0] - 0.5, window[0] + 0.5)
+        if args.shading:
+            warn(["the volume is constant: it has no gradient to shade, rendered unshaded"])
+            args.shading = False
 
     width, height = args.size
     ren, win = scenes.make_renderer(width, height)

@@ -151,7 +151,7 @@ def test_default_light_comes_from_the_front_left(tmp_path):
     ("--shading", "off"),
     ("--shadows", "off"),
     ("--window", "1500", "2500"),
-    ("--sample-distance", "1"),
+    ("--sample-distance", "4"),
     ("--termination", "0.5"),
     ("--preset", "fast"),
 ], ids=lambda o: " ".join(o))
@@ -185,8 +185,9 @@ def test_preset_is_the_mappers_preset(tmp_path, options, preset, termination):
 
 
 def test_shading_off_is_darker_without_phong(tmp_path):
-    on = render(tmp_path, "on.png", "--shading", "on")
-    off = render(tmp_path, "off.png", "--shading", "off")
+    # (the paper's look: a constant f_s, which alone lights an unshaded sample)
+    on = render(tmp_path, "on.png", "--shading", "on", "--scattering", "0.05")
+    off = render(tmp_path, "off.png", "--shading", "off", "--scattering", "0.05")
     assert off.mean() < 0.8 * on.mean()
     assert (off.max(axis=2) > 0).mean() > 0.15, "unshaded, the scattering alone must still show"
 
@@ -391,3 +392,39 @@ def test_bad_option_values(tmp_path, options):
 def test_output_folder_missing(tmp_path):
     result = run_cli("render", "--size", "16", "16", "-o", tmp_path / "no" / "x.png")
     assert "no" in assert_one_error_line(result)
+
+
+def _write_float_volume(path, a):
+    from vtkmodules.util.numpy_support import numpy_to_vtk
+    from vtkmodules.vtkCommonDataModel import vtkImageData
+    from vtkmodules.vtkIOImage import vtkMetaImageWriter
+
+    img = vtkImageData()
+    img.SetDimensions(a.shape[2], a.shape[1], a.shape[0])
+    img.GetPointData().SetScalars(numpy_to_vtk(np.ascontiguousarray(a).ravel(), deep=1))
+    w = vtkMetaImageWriter()
+    w.SetFileName(str(path))
+    w.SetCompression(False)
+    w.SetInputData(img)
+    w.Write()
+    return path
+
+
+def test_constant_volume_is_not_black(tmp_path):
+    # Its value mid-window: a half-opaque slab (the window used to start at the value: opacity 0).
+    path = _write_float_volume(tmp_path / "const.mhd", np.full((12, 12, 12), 7.0, np.float32))
+    for shading in ("on", "off"):
+        rgb = render(tmp_path, "c.png", str(path), "--shading", shading)
+        assert (rgb.max(axis=2) > 3).mean() > 0.1, shading
+
+
+def test_inf_voxels_use_the_finite_range_and_windows_may_be_negative(tmp_path):
+    a = np.linspace(-50.0, 50.0, 16 ** 3, dtype=np.float32).reshape(16, 16, 16)
+    a[0, 0, 0] = np.inf
+    a[1, 1, 1] = -np.inf
+    path = _write_float_volume(tmp_path / "inf.mhd", a)
+    finite = render(tmp_path, "f.png", str(path))
+    assert (finite.max(axis=2) > 3).mean() > 0.1
+    negative = render(tmp_path, "n.png", str(path), "--window", "-40", "-10")
+    assert (negative.max(axis=2) > 3).mean() > 0.05
+    assert np.abs(negative - finite).mean() > 1.0
