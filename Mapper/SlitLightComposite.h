@@ -505,6 +505,7 @@ struct LitBatch
   vec4a g[Size];                  // index gradients (0 where unlit)
   float u[Size] = {}, t[Size] = {}; // positions in the plane (positional light only)
   float incident[Size];
+  float go[Size];           // gradient opacity factors (1 without)
   int idx[Size], ray[Size]; // table entries, view rays
   Acc T[Size];              // each view ray's transmittance in front of the sample
   int n = 0;
@@ -520,23 +521,36 @@ struct Emitter
   const float* viewAlpha = nullptr;
   const SampleLight* sampleLight = nullptr;
   const FillLights* fill = nullptr; // null: none (they need the gradient of unlit samples too)
+  const GradientOpacity* go = nullptr; // null: none
+
+  /// The gradient opacity factor of index gradient g (with go only).
+  SLITLIGHT_INLINE float OpacityFactor(const vec4a& g) const
+  {
+    const vec4a v = shader.toView[0] * g.x + shader.toView[1] * g.y + shader.toView[2] * g.z;
+    return go->Factor(v.x * v.x + v.y * v.y + v.z * v.z);
+  }
 
   /// Adds the sample to view ray `ray`, its reflection (shading on)
   /// worked out later in Flush; the view ray's transmittance is updated
   /// now, so that termination sees it at once.
+  /// Returns the sample's gradient opacity factor (1 without).
   template <typename Acc, typename Look>
-  SLITLIGHT_INLINE void Defer(LitBatch<Acc>& b, std::vector<ViewRay<Acc>>& rays, int ray, int idx,
+  SLITLIGHT_INLINE float Defer(LitBatch<Acc>& b, std::vector<ViewRay<Acc>>& rays, int ray, int idx,
     float incident, const Look& look, const typename Look::Cell& c, float u, float t) const
   {
     ViewRay<Acc>& r = rays[ray];
+    const bool gradient = go || (H != Shading::Off && (incident > 0.0f || fill));
+    const vec4a g = gradient ? look.Gradient(c) : vec4a(0.0f);
+    const float factor = go ? this->OpacityFactor(g) : 1.0f;
     if (H == Shading::Off)
     {
-      this->Emit(r, r.T, idx, incident, glm::vec2(0.0f));
-      r.T *= Acc(1) - viewAlpha[idx];
-      return;
+      this->Emit(r, r.T, idx, incident, glm::vec2(0.0f), factor);
+      r.T *= Acc(1) - factor * viewAlpha[idx];
+      return factor;
     }
     const int k = b.n++;
-    b.g[k] = incident > 0.0f || fill ? look.Gradient(c) : vec4a(0.0f);
+    b.g[k] = g;
+    b.go[k] = factor;
     if (Positional)
     {
       b.u[k] = u;
@@ -546,11 +560,12 @@ struct Emitter
     b.idx[k] = idx;
     b.ray[k] = ray;
     b.T[k] = r.T;
-    r.T *= Acc(1) - viewAlpha[idx];
+    r.T *= Acc(1) - factor * viewAlpha[idx];
     if (b.n == b.Size)
     {
       this->Flush(b, rays);
     }
+    return factor;
   }
 
   /// The deferred samples' light, added to their view rays in order.
@@ -570,13 +585,13 @@ struct Emitter
     shader.PhongN(b.g, b.u, b.t, (b.n + 3) / 4 * 4, wx, wy);
     for (int k = 0; k < b.n; ++k)
     {
-      this->Emit(rays[b.ray[k]], b.T[k], b.idx[k], b.incident[k], glm::vec2(wx[k], wy[k]));
+      this->Emit(rays[b.ray[k]], b.T[k], b.idx[k], b.incident[k], glm::vec2(wx[k], wy[k]), b.go[k]);
     }
     if (fill)
     {
       for (int k = 0; k < b.n; ++k)
       {
-        this->EmitFill(rays[b.ray[k]], b.T[k], b.idx[k], b.g[k]);
+        this->EmitFill(rays[b.ray[k]], b.T[k] * b.go[k], b.idx[k], b.g[k]);
       }
     }
     b.n = 0;
@@ -595,9 +610,11 @@ struct Emitter
     ray.b += T * e.z;
   }
 
-  /// The light of entry idx with Phong weights w, through transmittance T, into ray.
+  /// The light of entry idx with Phong weights w and gradient opacity
+  /// factor, through transmittance T, into ray.
   template <typename Acc>
-  SLITLIGHT_INLINE void Emit(ViewRay<Acc>& ray, Acc T, int idx, float incident, const glm::vec2& w) const
+  SLITLIGHT_INLINE void Emit(
+    ViewRay<Acc>& ray, Acc T, int idx, float incident, const glm::vec2& w, float factor) const
   {
     const SampleLight& sl = sampleLight[idx];
     vec4a lit = sl.scatter;
@@ -609,7 +626,7 @@ struct Emitter
         lit += w.y * sl.specular;
       }
     }
-    const vec4a e = incident * lit + sl.ambient;
+    const vec4a e = factor * (incident * lit + sl.ambient);
     ray.r += T * e.x;
     ray.g += T * e.y;
     ray.b += T * e.z;
@@ -636,13 +653,13 @@ SLITLIGHT_INLINE detail::Emitter<I, H, Positional> Renderer::MakeEmitter() const
 {
   detail::Emitter<I, H, Positional> em;
   detail::Shader<H, Positional>& shader = em.shader;
+  const glm::mat3 toView(view.gradientToView);
+  for (int c = 0; c < 3; ++c)
+  {
+    shader.toView[c] = vec4a(toView[c], 0.0f);
+  }
   if (H != Shading::Off)
   {
-    const glm::mat3 toView(view.gradientToView);
-    for (int c = 0; c < 3; ++c)
-    {
-      shader.toView[c] = vec4a(toView[c], 0.0f);
-    }
     shader.lightDir = light.toLight;
     shader.halfDir = detail::HalfVector(light.toLight, glm::vec3(0.0f, -1.0f, 0.0f));
     shader.lightPos = glm::vec2(light.position);
@@ -656,6 +673,7 @@ SLITLIGHT_INLINE detail::Emitter<I, H, Positional> Renderer::MakeEmitter() const
   em.viewAlpha = tab->viewAlpha.data();
   em.sampleLight = lookup->sampleLight.data();
   em.fill = H != Shading::Off && fill.count > 0 ? &fill : nullptr;
+  em.go = go.table ? &go : nullptr;
   return em;
 }
 
@@ -750,12 +768,13 @@ void Renderer::Composite(const detail::Plane& plane, const CompositePlane& cp, S
   // reflection deferred to the batch); returns the density's table index,
   // -1 if nothing is there.
   detail::LitBatch<Acc> batch;
+  float factor = 1.0f; // the last sample's gradient opacity factor
   auto sample = [&](int ray, const glm::vec3& p, const typename detail::SliceLookup<S>::Cell& c, float u,
                   float t, float incident) {
     const int idx = entries.Of(look, c, p);
     if (idx >= 0)
     {
-      em.Defer(batch, rays, ray, idx, incident, look, c, u, t);
+      factor = em.Defer(batch, rays, ray, idx, incident, look, c, u, t);
     }
     return idx;
   };
@@ -792,7 +811,7 @@ void Renderer::Composite(const detail::Plane& plane, const CompositePlane& cp, S
         const int idx = sample(i - cp.iLo, p, c, i * du, view.tMin + fk * dt, lightT);
         if (I == Incident::AlongView && idx >= 0)
         {
-          lightT *= stepT[idx];
+          lightT *= em.go ? 1.0f - factor * (1.0f - stepT[idx]) : stepT[idx];
         }
         ++k;
       }
@@ -865,6 +884,7 @@ void Renderer::General(const detail::Plane& plane, const CompositePlane& cp,
   const detail::Entries entries = this->MakeEntries();
   // Column i's sample k is at column(i) + (tMin + k dt) depthStep (At).
   auto column = [&](int i) { return cp.base + (i * view.du / view.du) * view.colStep; };
+  const auto goEm = this->MakeEmitter<Incident::Swept, Shading::Off, false>(); // (its OpacityFactor)
   auto depth = [&](int k) { return view.tMin + k * view.dt; };
   // (entries outside the columns' samples are neither written nor read)
   s.index.resize(static_cast<size_t>(cp.nT) * w);
@@ -884,7 +904,8 @@ void Renderer::General(const detail::Plane& plane, const CompositePlane& cp,
       const int idx = r == 0 ? entries.Of(look, c, p) : -1;
       if (idx >= 0)
       {
-        T *= Acc(1) - viewAlpha[idx];
+        const float factor = go.table ? goEm.OpacityFactor(look.Gradient(c)) : 1.0f;
+        T *= Acc(1) - factor * viewAlpha[idx];
       }
       for (; k < next; ++k)
       {

@@ -255,6 +255,24 @@ struct FillLights
   glm::dvec3 toLightW[Max]; // world vector to the light (perspective rows)
 };
 
+/// VTK's gradient opacity: a sample's opacity (and so all it returns) is
+/// scaled by table[|world gradient| x scale], the function sampled as the
+/// fixed-point mapper samples it (256 entries over [0, a quarter of the
+/// scalar range], magnitudes in scalar units per average voxel spacing).
+struct GradientOpacity
+{
+  const float* table = nullptr; // null: none (the function is constant 1 or disabled)
+  int size = 0;
+  float scale = 0.0f; // table entries per unit of |gradient of density| (world units)
+
+  /// The factor for a gradient of world length2 squared.
+  SLITLIGHT_INLINE float Factor(float length2) const
+  {
+    const float x = std::sqrt(length2) * scale;
+    return table[static_cast<int>(std::min(x, static_cast<float>(size - 1)) + 0.5f)];
+  }
+};
+
 /// Phong reflection (equations 4-7), with the property's coefficients.
 struct Reflection
 {
@@ -665,6 +683,7 @@ public:
   Light light;
   Reflection refl;
   FillLights fill;
+  GradientOpacity go;
   View view;
   Options opt;
   const FrameTables* lookup = nullptr;

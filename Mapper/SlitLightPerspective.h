@@ -307,12 +307,21 @@ void Renderer::FanRow(const Fan& fan, float* out, Scratch& s) const
         continue;
       }
       // The step along this column's ray is longer than dt by its slope.
-      const detail::Sample smp = detail::StepSample(*tab, idx, this->FanStep(f, i), opt.shadows);
-      const float alpha = smp.alpha;
+      detail::Sample smp = detail::StepSample(*tab, idx, this->FanStep(f, i), opt.shadows);
       const float incident = lightAt(k, u, t);
       auto gradient = [&]() {
         return glm::vec3(gradientToPlane * glm::dvec3(plane.Gradient(p.x, p.y)));
       };
+      if (go.table)
+      {
+        // VTK's gradient opacity scales the opacity and all it returns.
+        const glm::vec3 g = gradient();
+        const float factor = go.Factor(glm::dot(g, g));
+        smp.alpha *= factor;
+        smp.scattering *= factor;
+        smp.reflectance *= factor;
+      }
+      const float alpha = smp.alpha;
       const glm::vec3 V = glm::vec3(glm::normalize(glm::dvec3(-sl, -1.0, 0.0)));
       const glm::vec3 e = detail::Emission<Shade>(smp, incident, f.light, refl, gradient, V, u, t, fill, fillToLight);
       s.color[3 * i] += s.viewT[i] * e.x;

@@ -127,6 +127,7 @@ struct vtkSlitLightVolumeMapper::Internals
   std::vector<float> coarse;          // the computed pixels at an image sample distance > 1
   slitlight::ResampleColumns resampleColumns; // how the full-size image reads them
   std::vector<float> depth;           // the depth buffer at the computed pixels
+  std::vector<float> gradientOpacity; // the gradient opacity function's table
 
 };
 
@@ -224,6 +225,7 @@ struct vtkSlitLightVolumeMapper::FrameState
   slitlight::Blend blend = slitlight::Blend::Composite;
   double window[2] = { 0.0, 0.0 };
   bool shade = false;
+  bool needGradients = false; // shading or gradient opacity
   vtkCamera* cam = nullptr;
   vtkNew<vtkCamera> parallel; // the parallel view that orients the slice planes
   bool perspective = false;
@@ -595,11 +597,6 @@ void vtkSlitLightVolumeMapper::SelectLight(FrameState& f)
                             << " switched-on lights are used.");
     this->WarnedLights = true;
   }
-  if (UsesGradientOpacity(f.property) && !this->WarnedGradientOpacity)
-  {
-    vtkWarningMacro("Gradient opacity is not supported yet: it is ignored.");
-    this->WarnedGradientOpacity = true;
-  }
   // A positional light very far away (more than 1e6 volume diagonals) is
   // the directional light from where it is: its rays are parallel to 1e-6,
   // and the diverging rays' arithmetic would lose its digits (no shadow at 1e20).
@@ -741,8 +738,9 @@ bool vtkSlitLightVolumeMapper::CheckSamplesPerRay(FrameState& f)
 bool vtkSlitLightVolumeMapper::PerSubVolumeInitialization(FrameState& f)
 {
   this->SetUpKernelLight(f);
+  this->SetUpGradientOpacity(f);
   const bool sobel = this->GradientEstimator == SOBEL;
-  if (f.shade && (f.volume->gradient.empty() || f.volume->sobel != sobel))
+  if (f.needGradients && (f.volume->gradient.empty() || f.volume->sobel != sobel))
   {
     slitlight::ComputeGradients(*f.volume, sobel, this->NumberOfThreads);
   }
@@ -856,6 +854,35 @@ void vtkSlitLightVolumeMapper::SetUpFillLights(FrameState& f)
   }
 }
 
+void vtkSlitLightVolumeMapper::SetUpGradientOpacity(FrameState& f)
+{
+  // As vtkFixedPointVolumeRayCastMapper: the function over [0, a quarter of
+  // the scalar range] in 256 entries, read at the gradient's magnitude in
+  // scalar units per average voxel spacing (the density window is the range).
+  slitlight::GradientOpacity& go = f.kernel.go;
+  go = slitlight::GradientOpacity();
+  f.needGradients = f.shade;
+  const double range = f.window[1] - f.window[0];
+  if (!UsesGradientOpacity(f.property) || !(range > 0.0) || f.blend != slitlight::Blend::Composite)
+  {
+    return;
+  }
+  std::vector<float>& table = this->Impl->gradientOpacity;
+  table.resize(256);
+  f.property->GetGradientOpacity(0)->GetTable(0.0, 0.25 * range, 256, table.data());
+  for (float& v : table)
+  {
+    v = v > 0.0f ? std::min(v, 1.0f) : 0.0f; // (NaN: 0)
+  }
+  const double* spacing = f.input->GetSpacing();
+  const double average = (std::abs(spacing[0]) + std::abs(spacing[1]) + std::abs(spacing[2])) / 3.0;
+  go.table = table.data();
+  go.size = 256;
+  // |grad density| (world) x range = scalar units per world unit
+  go.scale = static_cast<float>(std::min(255.0 * average / 0.25, 1e30));
+  f.needGradients = true;
+}
+
 void vtkSlitLightVolumeMapper::UpdateTables(FrameState& f)
 {
   // The tables change only with the property (its transfer functions
@@ -901,7 +928,7 @@ bool vtkSlitLightVolumeMapper::SetUpVolume(FrameState& f)
   }
   kv.density = volume->density.data();
   kv.nearest = f.property->GetInterpolationType() == VTK_NEAREST_INTERPOLATION;
-  kv.gradient = f.shade ? volume->gradient.data() : nullptr;
+  kv.gradient = f.needGradients ? volume->gradient.data() : nullptr;
   if (this->EmptySpaceSkipping)
   {
     this->UpdateEmptySpace(*volume);

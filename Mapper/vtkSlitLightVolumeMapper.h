@@ -478,6 +478,7 @@ protected:
   bool CheckSamplesPerRay(FrameState& f);
   void SetUpKernelLight(FrameState& f);
   void SetUpFillLights(FrameState& f);
+  void SetUpGradientOpacity(FrameState& f);
   int ChooseSlitLight(const std::vector<vtkLight*>& switchedOn) const;
   void UpdateTables(FrameState& f);
   bool SetUpVolume(FrameState& f);

@@ -143,8 +143,13 @@ def preset_property(name, units=(1.0, 0.0), grey=False, shade=None, material=Non
 
 
 def ramp_property(lo, hi, rgb_lo=(1, 1, 1), rgb_hi=(1, 1, 1), max_opacity=1.0, shade=True,
-                  material=(0.1, 0.9, 0.3, 20.0), unit_distance=1.0):
+                  material=(0.1, 0.9, 0.3, 20.0), unit_distance=1.0, gradient_opacity=None):
     prop = vtkVolumeProperty()
+    if gradient_opacity is not None:
+        g = vtkPiecewiseFunction()
+        for x, a in gradient_opacity:
+            g.AddPoint(x, a)
+        prop.SetGradientOpacity(g)
     o = vtkPiecewiseFunction()
     o.AddPoint(lo, 0.0)
     o.AddPoint(hi, max_opacity)
@@ -314,6 +319,9 @@ def scene_list():
         S("cthead128 CT-Bone gradient-opacity", "cthead128",
           lambda: preset_property("CT-Bone", U["cthead128"], unit_distance=2.0,
                                   gradient_opacity=[(0, 0.0), (100, 1.0)])),
+        S("cthead128 CT-Soft-Tissue noshade gradient-opacity", "cthead128",
+          lambda: preset_property("CT-Soft-Tissue", U["cthead128"], shade=False, unit_distance=2.0,
+                                  gradient_opacity=[(0, 0.0), (150, 1.0)])),
         # CThead 256 (spacing 1 1 2), one shaded and one unshaded.
         S("cthead256 CT-Bone shade headlight", "cthead256",
           lambda: preset_property("CT-Bone", U["cthead256"], unit_distance=1.0)),
@@ -356,6 +364,11 @@ def scene_list():
         S("sphere colour semi noshade u3", "sphere48",
           lambda: ramp_property(200, 900, (0.2, 0.4, 1.0), (1.0, 0.9, 0.5), max_opacity=0.3, shade=False,
                                 unit_distance=3.0), fast=True),
+        S("sphere semi noshade gradient-opacity", "sphere48",
+          lambda: ramp_property(100, 1000, max_opacity=0.3, shade=False, gradient_opacity=[(0, 0.0), (40, 1.0)]),
+          fast=True),
+        S("sphere white shade gradient-opacity", "sphere48",
+          lambda: ramp_property(300, 700, shade=True, gradient_opacity=[(0, 0.0), (60, 1.0)]), fast=True),
         S("sphere white semi noshade ambient0", "sphere48",
           lambda: ramp_property(100, 1000, max_opacity=0.1, shade=False, material=(0.0, 1.0, 0.0, 1.0)), fast=True),
         S("sphere white semi shade lightkit", "sphere48",

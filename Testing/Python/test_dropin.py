@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 from vtkmodules.vtkCommonCore import vtkCommand
 
-from slhelpers import Scene, step_property, volume_from_array
+from slhelpers import Scene, paper_scattering, step_property, volume_from_array
 from test_bad_input import Errors
 
 
@@ -337,7 +337,7 @@ def test_settings_not_used_yet_are_named_once():
     s.vol.GetProperty().SetGradientOpacity(g)
     s.render()
     s.render()
-    assert len(warnings) == 1  # the gradient opacity, once (every light is used: no warning)
+    assert not warnings  # every light and the gradient opacity are used
 
 
 ROT90Z = (0.0, -1.0, 0.0, 1.0, 0.0, 0.0, 0.0, 0.0, 1.0)  # index x -> physical +y, index y -> physical -x
@@ -410,10 +410,10 @@ def test_cropping_keeps_the_voxels_vtk_keeps_with_a_flipping_direction_matrix():
     assert max(s.pixel_z(j) for j in rows) == pytest.approx(voxels[5], abs=0.5)
 
 
-def test_a_constant_one_gradient_opacity_warns_nothing():
+def test_gradient_opacity_constant_one_or_disabled_changes_nothing():
     # VTK's mappers store a constant-1 gradient opacity in every property they
-    # render (presets carry one too): as the fixed-point mapper, no gradient
-    # opacity, no warning; a ramp warns once.
+    # render (presets carry one too): as the fixed-point mapper, that is no
+    # gradient opacity (the same image); a ramp changes it.
     from vtkmodules.vtkCommonDataModel import vtkPiecewiseFunction
 
     s = Scene(volume_from_array(ball_image()), step_property(threshold=0.3, opacity=0.3), 32, 32)
@@ -422,14 +422,37 @@ def test_a_constant_one_gradient_opacity_warns_nothing():
     one = vtkPiecewiseFunction()
     one.AddPoint(0.0, 1.0)
     one.AddPoint(255.0, 1.0)
+    plain = s.render()
     s.vol.GetProperty().SetGradientOpacity(one)
-    s.render()
+    np.testing.assert_array_equal(s.render(), plain)
     s.vol.GetProperty().GetGradientOpacity()  # (what VTK's mappers call)
-    s.render()
-    assert not warnings
+    np.testing.assert_array_equal(s.render(), plain)
     ramp = vtkPiecewiseFunction()
     ramp.AddPoint(0.0, 0.0)
-    ramp.AddPoint(10.0, 1.0)
+    ramp.AddPoint(0.2, 1.0)
     s.vol.GetProperty().SetGradientOpacity(ramp)
-    s.render()
-    assert len(warnings) == 1
+    assert np.abs(s.render() - plain).max() > 0.05
+    s.vol.GetProperty().DisableGradientOpacityOn()
+    np.testing.assert_array_equal(s.render(), plain)
+    assert not warnings
+
+
+def test_gradient_opacity_hides_what_has_no_gradient():
+    # A homogeneous slab (zero gradient everywhere, also at its one-sided
+    # borders) under a gradient opacity that is 0 at magnitude 0 vanishes:
+    # no colour, no opacity; without it the slab shows. Shaded or not.
+    from vtkmodules.vtkCommonDataModel import vtkPiecewiseFunction
+
+    for shade in (False, True):
+        prop = step_property(threshold=0.5, opacity=0.3, shade=shade)
+        s = Scene(volume_from_array(np.full((8, 12, 12), 0.7, np.float32)), prop, 16, 16)
+        s.mapper.SetDensityWindow(0.0, 1.0)
+        paper_scattering(s.mapper, 0.5)  # (so that the shaded slab returns light too)
+        plain = s.render()
+        assert plain[..., 3].max() > 0.5 and plain[..., :3].max() > 0.05
+        g = vtkPiecewiseFunction()
+        g.AddPoint(0.0, 0.0)
+        g.AddPoint(0.1, 1.0)
+        prop.SetGradientOpacity(g)
+        hidden = s.render()
+        assert hidden.max() == 0.0, shade
