@@ -491,7 +491,7 @@ struct Entries
     {
       return -1;
     }
-    const int idx = static_cast<int>(look.Density(c) * scale + 0.5f);
+    const int idx = static_cast<int>(ClampTo(look.Density(c), 1.0f) * scale + 0.5f);
     return empty[idx] ? -1 : idx;
   }
 };
@@ -689,7 +689,7 @@ void Renderer::AbsorbLine(RayBundle& rays, detail::SliceLookup<S>& look,
       }
       continue;
     }
-    const int idx = static_cast<int>(look.Density(c) * scale + 0.5f);
+    const int idx = static_cast<int>(detail::ClampTo(look.Density(c), 1.0f) * scale + 0.5f);
     const float sigma = extinction[idx];
     if (sigma > 0.0f)
     {

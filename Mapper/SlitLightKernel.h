@@ -227,7 +227,11 @@ struct Tables
   bool explicitScattering = false;
   double unitDistance = 1.0;      // ScalarOpacityUnitDistance
 
-  int Index(float d) const { return static_cast<int>(d * (this->size - 1) + 0.5f); }
+  /// The entry of density d, clamped to [0, 1] (densities run past it).
+  int Index(float d) const
+  {
+    return static_cast<int>(std::min(std::max(d, 0.0f), 1.0f) * (this->size - 1) + 0.5f);
+  }
 };
 
 /// The light of the slit, as seen in one slice plane.
@@ -432,7 +436,7 @@ struct Plane
   double z = 0.0; // index z of the plane
   bool free = false; // a tilted plane (perspective): each sample finds its own slices
 
-  /// Density at in-plane index (x, y), or -1 outside the volume.
+  /// Density at in-plane index (x, y), or OutsideDensity outside the volume.
   float Density(double x, double y) const
   {
     const int nx = vol->dims[0], ny = vol->dims[1];
@@ -440,11 +444,11 @@ struct Plane
     const double ex = eps + LoneHalf(nx), ey = eps + LoneHalf(ny);
     if (!(x >= -ex && y >= -ey && x <= nx - 1 + ex && y <= ny - 1 + ey))
     {
-      return -1.0f;
+      return OutsideDensity;
     }
     if (vol->region.active && !vol->region.Visible(x, y, z))
     {
-      return -1.0f; // cropped or clipped away: absent
+      return OutsideDensity; // cropped or clipped away: absent
     }
     x = std::min(std::max(x, 0.0), nx - 1.0);
     y = std::min(std::max(y, 0.0), ny - 1.0);
@@ -908,10 +912,10 @@ private:
   template <Incident I, Shading H, bool Positional>
   detail::Emitter<I, H, Positional> MakeEmitter() const;
 
-  /// Equation 2 for light ray r crossing density d (d < 0: outside).
+  /// Equation 2 for light ray r crossing density d (IsOutside: outside).
   void AbsorbRay(RayBundle& rays, int r, float d, double step) const
   {
-    if (d >= 0.0f)
+    if (!IsOutside(d))
     {
       rays.T[r] *= detail::LightTransmittance(
         *tab, tab->Index(d), static_cast<float>(step * rays.PathPerStep(r)));
@@ -1162,11 +1166,11 @@ private:
   /// A perspective row, projection blend modes (SlitLightProjection.h).
   void FanProject(const Fan& fan, float* out, Scratch& s) const;
 
-  /// The density at index point p (-1 outside), for tilted planes.
+  /// The density at index point p (OutsideDensity outside), for tilted planes.
   float DensityAt(const glm::dvec3& p) const
   {
     detail::Plane plane;
-    return this->PlaneAt(p.z, plane) ? plane.Density(p.x, p.y) : -1.0f;
+    return this->PlaneAt(p.z, plane) ? plane.Density(p.x, p.y) : OutsideDensity;
   }
 
   /// The slice plane at index height z (false: outside the volume).

@@ -285,7 +285,7 @@ void Renderer::FanRow(const Fan& fan, float* out, Scratch& s) const
         continue;
       }
       const float d = plane.Density(p.x, p.y);
-      if (d < 0.0f)
+      if (IsOutside(d))
       {
         continue;
       }

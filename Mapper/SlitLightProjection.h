@@ -26,15 +26,17 @@ struct Projection
   {
   }
 
-  /// A sample of density d (< 0: outside, not counted); step(idx) gives the
-  /// Sample of the ray's step, used by the additive sum only.
+  /// A sample of density d (IsOutside: not counted; else taken clamped to
+  /// [0, 1]); step(idx) gives the Sample of the ray's step, used by the
+  /// additive sum only.
   template <typename StepFn>
   void Add(const Tables& tab, float d, StepFn step)
   {
-    if (d < 0.0f)
+    if (IsOutside(d))
     {
       return;
     }
+    d = std::min(std::max(d, 0.0f), 1.0f);
     ++n;
     switch (blend)
     {

@@ -8,13 +8,29 @@
 #include <algorithm>
 #include <cmath>
 #include <cstddef>
+#include <limits>
 
 namespace slitlight
 {
 
-/// d = (s - lo) / (hi - lo), clamped to [0, 1]. A window of zero width maps
-/// everything to 0; NaN and Inf voxels are treated as the window's minimum
-/// (d = 0), a policy applied everywhere.
+/// How far past [0, 1] normalized densities may run (in window widths).
+/// They are not clamped to the window: interpolation and the gradients see
+/// the data's own slopes across the window's ends, and the tables clamp
+/// (Tables::Index), as VTK interpolates scalars and then looks them up.
+/// Clamping first made the iso-surfaces near the window's ends follow the
+/// voxel faces (terraces one voxel apart: rings) and bent the gradients there.
+constexpr double DensityReach = 1e6;
+
+/// Plane::Density's value outside the volume: below every density.
+constexpr float OutsideDensity = -std::numeric_limits<float>::infinity();
+inline bool IsOutside(float d)
+{
+  return d < static_cast<float>(-2.0 * DensityReach);
+}
+
+/// d = (s - lo) / (hi - lo), within DensityReach of [0, 1] (not clamped to
+/// it). A window of zero width maps everything to 0; NaN and Inf voxels are
+/// treated as the window's minimum (d = 0), a policy applied everywhere.
 template <typename T>
 void NormalizeDensity(const T* scalars, std::ptrdiff_t count, int stride, double lo, double hi,
   float* out, std::ptrdiff_t begin, std::ptrdiff_t end)
@@ -25,7 +41,7 @@ void NormalizeDensity(const T* scalars, std::ptrdiff_t count, int stride, double
   {
     const double s = static_cast<double>(scalars[n * stride]);
     double d = std::isfinite(s) ? (s - lo) * scale : 0.0;
-    d = std::min(std::max(d, 0.0), 1.0);
+    d = std::min(std::max(d, -DensityReach), 1.0 + DensityReach);
     out[n] = static_cast<float>(d);
   }
 }
