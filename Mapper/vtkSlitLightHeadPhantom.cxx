@@ -88,9 +88,24 @@ int vtkSlitLightHeadPhantom::RequestData(
   const double centre[3] = { 0.5 * (d[0] - 1) * this->Spacing[0],
     0.5 * (d[1] - 1) * this->Spacing[1], 0.5 * (d[2] - 1) * this->Spacing[2] };
   const double minSpacing = std::min(this->Spacing[0], std::min(this->Spacing[1], this->Spacing[2]));
-  // Boundaries blur over about three voxels, as in CT: a sharper edge is
-  // terraced by trilinear interpolation (rings in shaded renderings).
-  const double edge = 3.0 * minSpacing * scale;
+  // Band-limited boundaries, as a CT scanner's point spread gives: each
+  // surface is a step blurred by a Gaussian of one voxel's standard
+  // deviation (10 % to 90 % over 2.6 voxels; 0.7 % of it is left at the
+  // Nyquist frequency), so that the sampled volume is not terraced by
+  // trilinear interpolation (rings in shaded renderings).
+  const double sigma = minSpacing * scale;
+  const double reach = 4.0 * sigma; // beyond it the edge is 0 or 1 (to 3e-5)
+  const double invSqrt2Sigma = 1.0 / (std::sqrt(2.0) * sigma);
+  struct Rotation
+  {
+    double c, s;
+  };
+  Rotation rotation[sizeof(kHead) / sizeof(kHead[0])];
+  for (size_t n = 0; n < sizeof(kHead) / sizeof(kHead[0]); ++n)
+  {
+    rotation[n] = { std::cos(kHead[n].degrees * 3.14159265358979 / 180.0),
+      std::sin(kHead[n].degrees * 3.14159265358979 / 180.0) };
+  }
 
   vtkSMPTools::For(0, d[2], [&](vtkIdType k0, vtkIdType k1) {
     for (vtkIdType k = k0; k < k1; ++k)
@@ -103,17 +118,23 @@ int vtkSlitLightHeadPhantom::RequestData(
         {
           const double x = (i * this->Spacing[0] - centre[0]) * scale;
           double v = 0.0;
-          for (const Ellipsoid& e : kHead)
+          for (size_t n = 0; n < sizeof(kHead) / sizeof(kHead[0]); ++n)
           {
-            const double c = std::cos(e.degrees * 3.14159265358979 / 180.0);
-            const double s = std::sin(e.degrees * 3.14159265358979 / 180.0);
+            const Ellipsoid& e = kHead[n];
+            const double c = rotation[n].c, s = rotation[n].s;
             const double px = x - e.cx, py = y - e.cy, pz = z - e.cz;
             const double rx = (c * px + s * py) / e.ax, ry = (-s * px + c * py) / e.ay, rz = pz / e.az;
             const double r = std::sqrt(rx * rx + ry * ry + rz * rz);
-            // Signed distance to the surface, approximately, for anti-aliasing.
-            const double minAxis = std::min(e.ax, std::min(e.ay, e.az));
-            const double x01 = std::min(std::max((1.0 - r) * minAxis / edge + 0.5, 0.0), 1.0);
-            const double coverage = x01 * x01 * (3.0 - 2.0 * x01); // smooth at both ends
+            // Signed distance to the surface (inside positive), to first
+            // order: (1 - r) / |grad r|.
+            const double gx = rx / e.ax, gy = ry / e.ay, gz = rz / e.az;
+            const double g = std::sqrt(gx * gx + gy * gy + gz * gz);
+            const double dist = g > 0.0 ? (1.0 - r) * r / g : reach;
+            if (dist <= -reach)
+            {
+              continue; // outside: nothing of it here
+            }
+            const double coverage = dist >= reach ? 1.0 : 0.5 * std::erfc(-dist * invSqrt2Sigma);
             v += (e.value - v) * coverage;
           }
           p[i + static_cast<vtkIdType>(d[0]) * (j + static_cast<vtkIdType>(d[1]) * k)] =

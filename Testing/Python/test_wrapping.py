@@ -304,7 +304,9 @@ def test_phantom_holds_a_head():
     src.Update()  # the default 128 x 128 x 113: the skull shell is a few voxels thick
     lo, hi = src.GetOutput().GetScalarRange()
     assert lo == 0.0  # air around the head
-    assert hi == 2400.0  # the skull
+    # The skull (2400) is a shell about three voxels thick here, blurred by
+    # the band-limited boundaries (a Gaussian of one voxel): its peak is lower.
+    assert 2300.0 <= hi <= 2400.0
 
 
 def test_phantom_with_bad_dimensions_reports_an_error():
