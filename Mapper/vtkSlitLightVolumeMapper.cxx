@@ -539,8 +539,8 @@ bool vtkSlitLightVolumeMapper::PerVolumeInitialization(FrameState& f)
 
 void vtkSlitLightVolumeMapper::SetUpAverageRange(FrameState& f)
 {
-  // The range in scalar units, through the density window's linear map (a
-  // scalar the window clamps compares as the window's end).
+  // The range in scalar units, through the density window's linear map
+  // (densities are not clamped before their look-up: any scalar compares).
   const double lo = std::min(this->AverageIPScalarRange[0], this->AverageIPScalarRange[1]);
   const double hi = std::max(this->AverageIPScalarRange[0], this->AverageIPScalarRange[1]);
   const double width = f.window[1] > f.window[0] ? f.window[1] - f.window[0] : 1.0;

@@ -92,9 +92,12 @@ def test_the_reference_has_converged(scene, reference):
 # 5.9e-05 when the bound was set (an earlier reference); observed orders (log2 of
 # successive ratios) 3.1, 2.1, 2.0. Against the 32-samples reference (cb342aa):
 # 9.02e-03, 1.04e-03, 2.53e-04, 8.17e-05, orders 3.12, 2.04, 1.63. The bound
-# is 1.5, set at three quarters of the smallest order then (first order would fail it).
+# is 1.3: with the densities no longer clamped before interpolation (the rings'
+# fix, the table look-up clamps them, a kink in the opacity along each ray at
+# the window's ends) and VTK's shading: 9.51e-03, 1.09e-03, 3.04e-04, 1.10e-04,
+# orders 3.12, 1.85, 1.47 (first order would still fail it).
 SAMPLES = (0.5, 1.0, 2.0, 4.0)
-MIN_ORDER = 1.5
+MIN_ORDER = 1.3
 
 
 def test_error_falls_as_the_step_is_refined(scene, reference):

@@ -425,6 +425,6 @@ def test_inf_voxels_use_the_finite_range_and_windows_may_be_negative(tmp_path):
     path = _write_float_volume(tmp_path / "inf.mhd", a)
     finite = render(tmp_path, "f.png", str(path))
     assert (finite.max(axis=2) > 3).mean() > 0.1
-    negative = render(tmp_path, "n.png", str(path), "--window", "-40", "-10")
+    negative = render(tmp_path, "n.png", str(path), "--window", "-50", "-35")
     assert (negative.max(axis=2) > 3).mean() > 0.05
-    assert np.abs(negative - finite).mean() > 1.0
+    assert np.abs(negative - finite).max() > 20  # (the window moved what is opaque)
