@@ -1,11 +1,30 @@
 """Small scenes for the analytic tests: volumes from numpy arrays, a camera
 whose pixels are one world unit wide, and a one-call render."""
+import os
+
 import numpy as np
 from vtkmodules.util.numpy_support import numpy_to_vtk
 from vtkmodules.vtkCommonDataModel import vtkImageData, vtkPiecewiseFunction
 from vtkmodules.vtkRenderingCore import vtkColorTransferFunction, vtkVolumeProperty
 
 from slitlight import scenes
+
+SOURCE_DIR = os.environ.get("SLITLIGHT_SOURCE_DIR") or os.path.normpath(
+    os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir, os.pardir))
+
+
+def load_fidelity():
+    """bench/fidelity.py as a module (loaded once per process)."""
+    import importlib.util
+    import sys
+
+    name = "slitlight_fidelity"
+    if name not in sys.modules:
+        spec = importlib.util.spec_from_file_location(name, os.path.join(SOURCE_DIR, "bench", "fidelity.py"))
+        module = importlib.util.module_from_spec(spec)
+        spec.loader.exec_module(module)
+        sys.modules[name] = module
+    return sys.modules[name]
 
 
 def volume_from_array(a, spacing=(1.0, 1.0, 1.0), origin=(0.0, 0.0, 0.0)):

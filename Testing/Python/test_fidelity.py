@@ -7,24 +7,14 @@ Scenes that fail on the current shading model are xfail(strict=True): when
 the model is fixed they pass, the xfail turns into a failure, and the mark is
 to be removed.
 """
-import importlib.util
 import os
 
 import numpy as np
 import pytest
 
-SOURCE_DIR = os.environ.get("SLITLIGHT_SOURCE_DIR") or os.path.normpath(
-    os.path.join(os.path.dirname(os.path.abspath(__file__)), os.pardir, os.pardir))
+from slhelpers import load_fidelity
 
-
-def _load():
-    spec = importlib.util.spec_from_file_location("slitlight_fidelity", os.path.join(SOURCE_DIR, "bench", "fidelity.py"))
-    module = importlib.util.module_from_spec(spec)
-    spec.loader.exec_module(module)
-    return module
-
-
-F = _load()
+F = load_fidelity()
 SIZE = 128
 #: Where ours and the GPU image are equally far from FP (unshaded scenes, whose
 #: error is the silhouette's half-pixel offset that both show), the criterion is a

@@ -1,0 +1,733 @@
+"""The behaviours VTK 9.1.0's own volume tests exercise (docs/vtk-tests.md),
+each on a small procedural scene of ours, held against
+vtkFixedPointVolumeRayCastMapper with bench/fidelity.py's measure: our image
+(Shadows off) is FP's up to discretization when RMS(ours - FP) <=
+max(RMS(GPU - FP), 3 grey levels) over the union of the silhouettes and the
+mean brightness is within 10%. Where FP lacks the feature (average blend,
+cell data) the GPU mapper is the reference instead. Features we do not
+support yet are xfail(strict=True): they flip when implemented.
+
+SLITLIGHT_VTKTESTS_LOG=file appends every measure to that file (the numbers
+in docs/features.md)."""
+import json
+import os
+
+import numpy as np
+import pytest
+
+from vtkmodules.util.numpy_support import numpy_to_vtk
+from vtkmodules.vtkCommonDataModel import vtkImageData, vtkPiecewiseFunction, vtkPlane
+from vtkmodules.vtkRenderingCore import vtkColorTransferFunction, vtkLight, vtkVolume, vtkVolumeProperty
+
+from slhelpers import load_fidelity
+
+pytestmark = pytest.mark.skipif(not os.environ.get("DISPLAY"), reason="needs an X display (run under xvfb-run)")
+
+F = load_fidelity()
+scenes = F.scenes
+SIZE = 128
+TIE = 1.05  # as test_fidelity.py: a tie with the GPU's distance does not flip on rounding
+NOT_YET = "not supported yet (drop-in issue, in progress)"
+
+
+# ---------------------------------------------------------------- the scene
+def blobs(dtype=np.float32, scale=1000.0, offset=0.0, dims=(48, 40, 36)):
+    """An asymmetric smooth volume indexed [z, y, x]: a big ball, a small dimmer
+    ball up right at the back, a bar along x at the bottom; 0..1 times scale plus offset."""
+    nx, ny, nz = dims
+    z, y, x = np.mgrid[0:nz, 0:ny, 0:nx].astype(np.float32)
+
+    def ball(cx, cy, cz, r, v):
+        d = np.sqrt((x - cx) ** 2 + (y - cy) ** 2 + (z - cz) ** 2)
+        return v * np.clip((r - d) / 3.0 + 0.5, 0.0, 1.0)
+
+    k = nx / 48.0  # positions and sizes follow the dimensions; all zero at the borders
+    bar = 0.8 * np.clip(2.5 * k - np.maximum(np.abs(y - 10 * ny / 40.0), np.abs(z - 7 * nz / 36.0)), 0, 1) \
+        * (x > 5 * k) * (x < nx - 6 * k)
+    a = np.maximum.reduce([ball(19 * k, 18 * ny / 40.0, 17 * nz / 36.0, 11 * k, 1.0),
+                           ball(nx - 11 * k, ny - 12 * ny / 40.0, nz - 10 * nz / 36.0, 6 * k, 0.6), bar])
+    a = a * scale + offset
+    if np.dtype(dtype).kind in "iu":
+        a = np.rint(a)
+    return F.volume_from_array(a.astype(dtype))
+
+
+def prop(lo=250.0, hi=750.0, max_opacity=0.8, shade=False, unit=1.0, nearest=False, material=(0.1, 0.9, 0.3, 20.0)):
+    """Opacity ramp lo..hi, colour blue -> orange (colour errors show)."""
+    p = F.ramp_property(lo, hi, (0.1, 0.3, 1.0), (1.0, 0.7, 0.2), max_opacity=max_opacity, shade=shade,
+                        material=material, unit_distance=unit)
+    if nearest:
+        p.SetInterpolationTypeToNearest()
+    return p
+
+
+# ---------------------------------------------------------------- rendering
+_keep = []  # every window lives until the process ends
+
+
+def window():
+    if not _keep:
+        ren, win = scenes.make_renderer(SIZE, SIZE)
+        win.SetMultiSamples(0)
+        _keep.append((ren, win))
+    return _keep[0]
+
+
+def new_mapper(kind, sample_distance):
+    if kind == "ours":
+        m = scenes.vtkSlitLightVolumeMapper()
+        m.SetShadows(0)
+    elif kind == "fp":
+        from vtkmodules.vtkRenderingVolume import vtkFixedPointVolumeRayCastMapper
+
+        m = vtkFixedPointVolumeRayCastMapper()
+        m.SetImageSampleDistance(1.0)
+    else:
+        from vtkmodules.vtkRenderingVolumeOpenGL2 import vtkOpenGLGPUVolumeRayCastMapper
+
+        m = vtkOpenGLGPUVolumeRayCastMapper()
+    m.SetAutoAdjustSampleDistances(0)
+    m.SetSampleDistance(sample_distance)
+    return m
+
+
+def volume(kind, image, p, sample_distance=None, **mapper_settings):
+    """A vtkVolume with a fresh mapper of `kind` (FP mappers are not reused: see
+    bench/fidelity.py's Harness); mapper_settings: Set<Name>(value) calls."""
+    m = new_mapper(kind, sample_distance or min(image.GetSpacing()))
+    m.SetInputData(image)
+    for k, v in mapper_settings.items():
+        getattr(m, k)(*v) if isinstance(v, tuple) else getattr(m, k)(v)
+    v = vtkVolume()
+    v.SetMapper(m)
+    v.SetProperty(p)
+    return v
+
+
+def render(build, camera=None, lights=None, window_for_ours=False, kinds=("fp", "gpu", "ours")):
+    """{kind: (SIZE, SIZE, 3) uint8}. build(kind) -> (volumes, actors) for a fresh scene;
+    camera(ren, volumes) sets the camera (default: bench/fidelity.py's parallel view of the
+    first volume); lights(ren) adds lights (default: VTK's automatic headlight). Ours is
+    RenderToImage's image unless window_for_ours (several volumes, geometry)."""
+    ren, win = window()
+    out = {}
+    for kind in kinds:
+        ren.RemoveAllViewProps()
+        ren.RemoveAllLights()
+        vols, actors = build(kind)
+        if camera:
+            camera(ren, vols)
+        else:
+            scenes.look_at_volume(ren, vols[0].GetMapper().GetInput())
+        if lights:
+            lights(ren)
+        for a in actors:
+            ren.AddActor(a)
+        for v in vols:
+            ren.AddVolume(v)
+        ren.ResetCameraClippingRange()
+        if kind == "ours" and not window_for_ours:
+            assert len(vols) == 1 and not actors
+            img = vols[0].GetMapper().RenderToImage(ren, vols[0])
+            assert img is not None
+            out[kind] = scenes.to_rgb8(scenes.image_to_numpy(img))
+        else:
+            win.Render()
+            out[kind] = F.window_pixels(win)
+    ren.RemoveAllViewProps()
+    return out
+
+
+def fixed_camera(build):
+    """A parallel view of the bounds of FP's volume(s), the same for the three mappers (a
+    camera reset on each mapper's own volume would follow a misplaced one)."""
+    vols, _ = build("fp")
+    b = vols[0].GetBounds()
+    c = [(b[0] + b[1]) / 2, (b[2] + b[3]) / 2, (b[4] + b[5]) / 2]
+    half = 0.55 * max(b[1] - b[0], b[3] - b[2], b[5] - b[4])
+
+    def camera(ren, vols):
+        cam = ren.GetActiveCamera()
+        cam.ParallelProjectionOn()
+        cam.SetFocalPoint(*c)
+        cam.SetPosition(c[0], c[1] - 400.0, c[2])
+        cam.SetViewUp(0.0, 0.0, 1.0)
+        cam.SetParallelScale(half)
+
+    return camera
+
+
+def simple(image, p, blend=None, camera=None, lights=None, **mapper_settings):
+    """One volume, the same mapper settings for the three mappers."""
+    if blend:
+        mapper_settings[f"SetBlendModeTo{blend}"] = ()
+
+    def build(kind):
+        return [volume(kind, image, p, **mapper_settings)], []
+
+    return render(build, camera, lights)
+
+
+def _log(name, r):
+    path = os.environ.get("SLITLIGHT_VTKTESTS_LOG")
+    if path:
+        with open(path, "a") as f:
+            f.write(json.dumps(dict(test=name, **{k: (round(v, 3) if isinstance(v, float) else v)
+                                                  for k, v in r.items()})) + "\n")
+
+
+def check(imgs, ref="fp", other=None):
+    """bench/fidelity.py's criterion against `ref` ("fp", or "gpu" where FP lacks the
+    feature: then RMS(ours - GPU) <= 3 grey levels, or the other image's distance)."""
+    name = os.environ.get("PYTEST_CURRENT_TEST", "?").split(" ")[0]
+    if ref == "fp":
+        r = F.measure(imgs)
+    else:
+        r = F.measure({"ours": imgs["ours"], "fp": imgs[ref], "gpu": imgs[other] if other else imgs[ref]})
+    _log(name, r)
+    if r["fp_mean"] < 5 or r["pixels"] < 0.03 * SIZE * SIZE:
+        raise RuntimeError(f"the reference image is (nearly) empty: {r}")
+    assert r["rms_ours"] <= max(TIE * r["rms_gpu"], F.FLOOR), r
+    assert abs(r["bright_ours"] - 1.0) <= F.BRIGHTNESS_TOLERANCE, r
+    return r
+
+
+# ---------------------------------------------------------------- blend modes
+@pytest.mark.parametrize("blend", ["MaximumIntensity", "MinimumIntensity"])
+def test_projection_blend_mode(blend):
+    # TestGPURayCastBlendModes, TestMinIntensityRendering, TestGPURayCastDataTypesMIP/MinIP
+    p = prop(0.0, 1000.0, 1.0)
+    if blend == "MinimumIntensity":  # MinIP of a field with empty space is 0: show the low end
+        p = prop(-1.0, 1000.0, 1.0)
+        p.GetScalarOpacity().RemoveAllPoints()
+        p.GetScalarOpacity().AddPoint(0.0, 0.2)
+        p.GetScalarOpacity().AddPoint(1000.0, 1.0)
+    image = blobs(offset=100.0) if blend == "MinimumIntensity" else blobs()
+    check(simple(image, p, blend))
+
+
+def test_switching_composite_to_mip_and_back_on_one_mapper():
+    # TestGPURayCastCompositeToMIP, TestGPURayCastMIPToComposite
+    image, p = blobs(), prop()
+    ref = simple(image, p, "MaximumIntensity")
+
+    def build(kind):
+        v = volume(kind, image, p)
+        return [v], []
+
+    ren, _ = window()
+    ours = volume("ours", image, p)
+    scenes.look_at_volume(ren, image)
+    m = ours.GetMapper()
+    m.RenderToImage(ren, ours)  # composite first
+    m.SetBlendModeToMaximumIntensity()
+    ref["ours"] = scenes.to_rgb8(scenes.image_to_numpy(m.RenderToImage(ren, ours)))
+    check(ref)
+    m.SetBlendModeToComposite()
+    back = scenes.to_rgb8(scenes.image_to_numpy(m.RenderToImage(ren, ours)))
+    comp = render(build)
+    assert np.array_equal(back, comp["ours"])  # as a fresh mapper's
+    check(comp)
+
+
+def test_additive_blend_against_the_gpu_mapper():
+    # TestGPURayCastAdditive (FP's additive renders as composite: GPU is the reference).
+    # The GPU's sum is grey (opacity x scalar): a grey ramp colour makes ours the same.
+    p = prop(0.0, 1000.0, 0.05)
+    c = p.GetRGBTransferFunction()
+    c.RemoveAllPoints()
+    c.AddRGBPoint(0.0, 0.0, 0.0, 0.0)
+    c.AddRGBPoint(1000.0, 1.0, 1.0, 1.0)
+    check(simple(blobs(), p, "Additive"), ref="gpu")
+
+
+def test_average_blend_against_the_gpu_mapper():
+    # TestGPURayCastAverageIP (FP refuses average: GPU is the reference), with AverageIPScalarRange.
+    # The GPU averages opacity(s) x s (grey), ours maps the mean s through the functions: with
+    # opacity 1 and a grey ramp colour both are the mean of the in-range samples.
+    p = prop(0.0, 1000.0, 1.0)
+    p.GetScalarOpacity().RemoveAllPoints()
+    p.GetScalarOpacity().AddPoint(0.0, 1.0)
+    p.GetScalarOpacity().AddPoint(1000.0, 1.0)
+    c = p.GetRGBTransferFunction()
+    c.RemoveAllPoints()
+    c.AddRGBPoint(0.0, 0.0, 0.0, 0.0)
+    c.AddRGBPoint(1000.0, 1.0, 1.0, 1.0)
+    check(simple(blobs(), p, "AverageIntensity", SetAverageIPScalarRange=(200.0, 1000.0)), ref="gpu")
+
+
+# ---------------------------------------------------------------- cropping and clipping
+CROP_FLAGS = {"SubVolume": 0x0002000, "Fence": 0x3ebffeb, "InvertedFence": 0x4140014, "Cross": 0x0417410,
+              "InvertedCross": 0x7be8bef}
+
+
+@pytest.mark.parametrize("flags", list(CROP_FLAGS))
+def test_cropping_region_flags(flags):
+    # TestGPURayCastCropping (all five named modes), TestFixedPointRayCaster*Cropped
+    image = blobs()
+    planes = (12.3, 31.7, 9.3, 27.6, 8.4, 24.7)
+    imgs = simple(image, prop(max_opacity=0.5), camera=lambda ren, v: scenes.look_at_volume(ren, image, 30.0, 20.0),
+                  SetCropping=1, SetCroppingRegionPlanes=planes, SetCroppingRegionFlags=CROP_FLAGS[flags])
+    check(imgs)
+
+
+def plane(origin, normal):
+    pl = vtkPlane()
+    pl.SetOrigin(*origin)
+    pl.SetNormal(*normal)
+    return pl
+
+
+@pytest.mark.parametrize("shade", [False, True])
+def test_clipping_planes(shade):
+    # TestGPURayCastClipping, TestGPURayCastShadedClipping, VolumePicker.py
+    image = blobs()
+    planes = [plane((20.0, 18.0, 17.0), (0.6, -0.5, 0.3)), plane((0.0, 0.0, 26.0), (0.0, 0.0, -1.0))]
+
+    def build(kind):
+        v = volume(kind, image, prop(shade=shade))
+        for pl in planes:
+            v.GetMapper().AddClippingPlane(pl)
+        return [v], []
+
+    check(render(build, camera=lambda ren, v: scenes.look_at_volume(ren, image, 25.0, 10.0)))
+
+
+def test_clipping_plane_with_a_user_matrix():
+    # TestGPURayCastClippingUserTransform: the planes are in world coordinates
+    from vtkmodules.vtkCommonMath import vtkMatrix4x4
+
+    image = blobs()
+    mat = vtkMatrix4x4()
+    for i, row in enumerate([(0.8, -0.6, 0, 10), (0.6, 0.8, 0, -5), (0, 0, 1, 3), (0, 0, 0, 1)]):
+        for j, x in enumerate(row):
+            mat.SetElement(i, j, x)
+
+    def build(kind):
+        v = volume(kind, image, prop())
+        v.SetUserMatrix(mat)
+        v.GetMapper().AddClippingPlane(plane((20.0, 15.0, 17.0), (1.0, 0.2, 0.0)))
+        return [v], []
+
+    check(render(build, fixed_camera(build)))
+
+
+# ---------------------------------------------------------------- geometry
+def test_intermixed_opaque_geometry():
+    # TestGPURayCastVolumePolyData, TestGPURayCastRenderDepthToImage, cursor3D.py, gaussian.py
+    from vtkmodules.vtkFiltersSources import vtkSphereSource
+    from vtkmodules.vtkRenderingCore import vtkActor, vtkPolyDataMapper
+
+    image = blobs()
+    src = vtkSphereSource()
+    src.SetCenter(30.0, 14.0, 20.0)
+    src.SetRadius(7.0)
+    src.SetThetaResolution(32)
+    src.SetPhiResolution(32)
+
+    def build(kind):
+        pm = vtkPolyDataMapper()
+        pm.SetInputConnection(src.GetOutputPort())
+        a = vtkActor()
+        a.SetMapper(pm)
+        a.GetProperty().SetColor(0.2, 0.9, 0.3)
+        a.GetProperty().LightingOff()
+        return [volume(kind, image, prop(max_opacity=0.4))], [a]
+
+    def camera(ren, vols):  # the direct path (the resliced one adds its own error: RMS 7.4 vs 6.0)
+        scenes.look_at_volume(ren, image, 25.0, 0.0)
+
+    check(render(build, camera, window_for_ours=True))
+
+
+def test_several_volumes_in_one_renderer():
+    # TestFixedPointRayCasterNearest/Linear (25 volumes side by side), TestGPURayCastMultiVolume*
+    # (vtkMultiVolume is GPU-only: here separate, non-overlapping volumes)
+    image = blobs(dims=(24, 20, 18))
+
+    def build(kind):
+        vols = []
+        for i, (dx, dz) in enumerate([(0, 0), (26, 0), (0, 22), (26, 22)]):
+            v = volume(kind, image, prop(shade=i % 2 == 1, max_opacity=0.3 + 0.2 * i))
+            v.SetPosition(dx, 0, dz)
+            vols.append(v)
+        return vols, []
+
+    def camera(ren, vols):
+        scenes.look_at_volume(ren, blobs(dims=(50, 20, 40)))
+
+    check(render(build, camera, window_for_ours=True))
+
+
+RESLICED = ("a vtkVolume rotation out of the slice axis (resliced path): RMS {} vs the GPU's {} unshaded, "
+            "and farther at a finer step (SampleDistance 0.5: {}); the same rotation shaded passes")
+SCALE = ("vtkVolume scale: our opacity is per world unit, FP's and the GPU's per data unit "
+         "(SetScale(1.5): RMS 15.4 vs the GPU's 8.8, the blue outer shell more opaque)")
+
+
+@pytest.mark.parametrize("how, shade", [
+    ("origin-position", False), ("rotate", True), ("user-matrix", True),
+    pytest.param("rotate", False, marks=pytest.mark.xfail(
+        strict=True, raises=AssertionError, reason=RESLICED.format(7.9, 7.4, "8.9 vs 7.1"))),
+    pytest.param("user-matrix", False, marks=pytest.mark.xfail(
+        strict=True, raises=AssertionError, reason=RESLICED.format(8.4, 7.7, "9.3 vs 7.3"))),
+    pytest.param("scale", False, marks=pytest.mark.xfail(strict=True, raises=AssertionError, reason=SCALE))])
+def test_volume_matrix(how, shade):
+    # TestGPURayCastVolumeRotation, TestGPURayCastOrientedVolume, TestGPURayCastVolumeScale,
+    # TestGPURayCastCameraInsideTransformation, TestGPURayCastCropping (SetUserTransform)
+    from vtkmodules.vtkCommonTransforms import vtkTransform
+
+    image = blobs()
+
+    def build(kind):
+        v = volume(kind, image, prop(shade=shade))
+        if how == "rotate":
+            v.RotateX(30.0)
+            v.RotateY(-20.0)
+            v.RotateZ(15.0)
+        elif how == "origin-position":
+            v.SetOrigin(24.0, 20.0, 18.0)
+            v.RotateZ(40.0)
+            v.SetPosition(5.0, -3.0, 2.0)
+        elif how == "scale":
+            v.SetScale(1.5)
+        else:
+            t = vtkTransform()
+            t.Translate(4.0, 2.0, -3.0)
+            t.RotateWXYZ(35.0, 1.0, 1.0, 0.0)
+            v.SetUserTransform(t)
+        return [v], []
+
+    check(render(build, fixed_camera(build)))
+
+
+def test_anisotropic_spacing_and_origin():
+    # TestGPURayCastVolumeScale (vtkImageChangeInformation), TestGPURayCastCameraInsideSmallSpacing
+    image = blobs()
+    image.SetSpacing(0.6, 1.4, 0.9)
+    image.SetOrigin(-7.0, 3.0, 11.0)
+    check(simple(image, prop(shade=True, unit=0.6), camera=lambda ren, v: scenes.look_at_volume(ren, image, 30.0, 20.0)))
+
+
+# ---------------------------------------------------------------- camera
+def perspective(angle, azimuth=30.0, elevation=15.0, distance=2.2):
+    def camera(ren, vols):
+        image = vols[0].GetMapper().GetInput()
+        scenes.look_at_volume(ren, image, azimuth, elevation)
+        cam = ren.GetActiveCamera()
+        cam.ParallelProjectionOff()
+        cam.SetViewAngle(angle)
+        fp, pos = np.array(cam.GetFocalPoint()), np.array(cam.GetPosition())
+        r = 0.5 * np.linalg.norm(np.subtract(image.GetBounds()[1::2], image.GetBounds()[0::2]))
+        cam.SetPosition(*(fp + (pos - fp) / np.linalg.norm(pos - fp) * distance * r))
+
+    return camera
+
+
+@pytest.mark.parametrize("angle", [30.0, 60.0])
+def test_perspective_camera(angle):
+    # TestGPURayCastPerspectiveParallel, TestGPURayCastCameraInsideClipping (SetViewAngle)
+    check(simple(blobs(), prop(shade=True), camera=perspective(angle)))
+
+
+def test_camera_inside_the_volume():
+    # TestGPURayCastCameraInside, ...CameraInsideTransformation, ...CameraInsideSmallSpacing
+    image = blobs()
+
+    def camera(ren, vols):
+        cam = ren.GetActiveCamera()
+        cam.ParallelProjectionOff()
+        cam.SetViewAngle(60.0)
+        cam.SetPosition(30.0, 4.0, 14.0)  # inside the bounds, in front of the big ball
+        cam.SetFocalPoint(19.0, 18.0, 17.0)
+        cam.SetViewUp(0.0, 0.0, 1.0)
+
+    check(simple(image, prop(max_opacity=0.5), camera=camera))
+
+
+@pytest.mark.parametrize("distance", [0.5, 2.0])
+def test_sample_distance(distance):
+    # TestGPURayCastMapperSampleDistance, TestGPUVolumeRayCastMapper. A sharp opaque surface,
+    # whose rings follow the step (at 0.5, ours at 1 gives RMS 20.9 against the GPU's 15.6).
+    check(simple(blobs(), prop(400.0, 600.0, 1.0), sample_distance=distance))
+
+
+@pytest.mark.parametrize("distance", [2.0, 4.0])
+def test_image_sample_distance(distance):
+    # TestGPURayCastImageSampleXY (AutoAdjustSampleDistances off); the GPU mapper takes it too
+    check(simple(blobs(), prop(), SetImageSampleDistance=distance))
+
+
+# ---------------------------------------------------------------- data
+def test_cell_data_against_the_gpu_mapper():
+    # TestGPURayCastCellData, TestGPURayCastMultiVolumeCellData, TestGPURayCastVolumeGhostArraysCellData
+    # FP refuses cell scalars: GPU is the reference, FP on the same values as points at the
+    # cell centres gives the "discretization" distance.
+    points = blobs()
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+
+    a = numpy_to_vtk(vtk_to_numpy(points.GetPointData().GetScalars()).copy(), deep=1)
+    cells = vtkImageData()
+    d = points.GetDimensions()
+    cells.SetDimensions(d[0] + 1, d[1] + 1, d[2] + 1)
+    cells.SetOrigin(-0.5, -0.5, -0.5)
+    cells.GetCellData().SetScalars(a)
+    p = prop()
+
+    def build(kind):
+        return [volume(kind, points if kind == "fp" else cells, p)], []
+
+    check(render(build, camera=lambda ren, v: scenes.look_at_volume(ren, points, 30.0, 20.0)), ref="gpu", other="fp")
+
+
+def filled(dims=(40, 36, 32)):
+    """A smooth field non-zero everywhere, as a wavelet: its box's faces are seen."""
+    nx, ny, nz = dims
+    z, y, x = np.mgrid[0:nz, 0:ny, 0:nx].astype(np.float32)
+    a = 500.0 + 250.0 * np.sin(x / 5.0) * np.cos(y / 7.0) + 200.0 * np.sin((x + z) / 9.0)
+    return F.volume_from_array(a.astype(np.float32))
+
+
+FILLED_RESLICED = ("data filling its box, seen out of the slice planes (resliced path): the box's faces come out "
+                   "as staircases (RMS 6.5 vs the GPU's 5.4; 1347 pixels off FP by > 30 levels, the GPU's 808)")
+
+
+@pytest.mark.parametrize("elevation", [0.0, pytest.param(20.0, marks=pytest.mark.xfail(
+    strict=True, raises=AssertionError, reason=FILLED_RESLICED))])
+def test_data_filling_its_bounds(elevation):
+    # TestGPUVolumeRayCastMapper, TestGPURayCastClipping, TestGPURayCastVolumeUpdate (vtkRTAnalyticSource)
+    image = filled()
+    check(simple(image, prop(300.0, 800.0, 0.3), camera=lambda ren, v: scenes.look_at_volume(ren, image, 30.0, elevation)))
+
+
+def test_scalar_mode_and_select_scalar_array():
+    # TestGPURayCastChangedArray, TestGPURayCastTransfer2DYScalars
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+
+    image = blobs()
+    values = vtk_to_numpy(image.GetPointData().GetScalars())
+    image.GetPointData().GetScalars().SetName("first")
+    second = numpy_to_vtk(np.ascontiguousarray(values[::-1]), deep=1)  # the volume turned half round
+    second.SetName("second")
+    image.GetPointData().AddArray(second)
+    check(simple(image, prop(), SetScalarMode=3, SelectScalarArray="second"))  # 3: point field data
+
+
+@pytest.mark.parametrize("dtype", ["uint8", "int16", "uint16", "int32", "uint32", "float32", "float64"])
+def test_scalar_types_mip(dtype):
+    # TestGPURayCastDataTypesMIP/MinIP, TestGPURayCastNearestDataTypesMIP
+    signed = np.dtype(dtype).kind in "if"
+    scale = 250.0 if dtype == "uint8" else 1000.0
+    offset = -500.0 if signed and dtype != "uint8" else 0.0
+    p = prop(offset + 0.1 * scale, offset + scale, 1.0)
+    check(simple(blobs(dtype, scale, offset), p, "MaximumIntensity"))
+
+
+NEAREST_RESLICED = ("nearest interpolation on the resliced path (a view out of the slice planes): RMS 70 vs "
+                    "the GPU's 30 (24x20x18 voxels, azimuth 30, elevation 20); the direct path matches")
+
+
+@pytest.mark.parametrize("nearest, azimuth, elevation", [
+    (False, 0.0, 0.0), (True, 0.0, 0.0),
+    pytest.param(True, 30.0, 20.0, marks=pytest.mark.xfail(strict=True, raises=AssertionError, reason=NEAREST_RESLICED))])
+def test_interpolation_type(nearest, azimuth, elevation):
+    # TestFixedPointRayCasterNearest / TestFixedPointRayCasterLinear, on big voxels (24x20x18).
+    # FP's nearest truncates its fixed-point position (no + 0.5 in
+    # vtkFixedPointVolumeRayCastMapper.cxx): its voxel i covers [i, i + 1), the GPU's and ours
+    # [i - 0.5, i + 0.5); FP's volume is moved by half a voxel to compare the voxels alike.
+    image = blobs(dims=(24, 20, 18))
+    fp_image = blobs(dims=(24, 20, 18))
+    if nearest:
+        fp_image.SetOrigin(-0.5, -0.5, -0.5)
+    p = prop(400.0, 600.0, 1.0, nearest=nearest)
+
+    def build(kind):
+        return [volume(kind, fp_image if kind == "fp" else image, p)], []
+
+    check(render(build, camera=lambda ren, v: scenes.look_at_volume(ren, image, azimuth, elevation)))
+
+
+def test_many_point_colour_function_on_labels():
+    # TestGPURayCastLargeColorTransferFunction (hundreds of colour points, nearest; FP's volume
+    # moved by half a voxel, see test_interpolation_type)
+    rng = np.random.default_rng(7)
+    z, y, x = np.mgrid[0:36, 0:40, 0:48]
+    labels = ((x // 4) + 12 * (y // 5) + 96 * (z // 6)).astype(np.uint16)  # 0..575, blocks of 4x5x6
+    image = F.volume_from_array(labels)
+    p = vtkVolumeProperty()
+    o = vtkPiecewiseFunction()
+    c = vtkColorTransferFunction()
+    for v in range(576):  # every third label opaque, the others empty; a random colour each
+        o.AddPoint(v, 1.0 if v % 3 == 0 else 0.0)
+        c.AddRGBPoint(v, *rng.random(3))
+    p.SetScalarOpacity(o)
+    p.SetColor(c)
+    p.SetInterpolationTypeToNearest()
+    fp_image = F.volume_from_array(labels, origin=(-0.5, -0.5, -0.5))
+
+    def build(kind):
+        return [volume(kind, fp_image if kind == "fp" else image, p)], []
+
+    check(render(build, camera=lambda ren, v: scenes.look_at_volume(ren, image, 30.0, 0.0)))
+
+
+def test_input_update_between_renders():
+    # TestGPURayCastVolumeUpdate, TestSmartVolumeMapperVolumeUpdate
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+
+    image = blobs()
+    ren, _ = window()
+    p = prop()
+    v = volume("ours", image, p)
+    scenes.look_at_volume(ren, image)
+    v.GetMapper().RenderToImage(ren, v)
+    arr = vtk_to_numpy(image.GetPointData().GetScalars())
+    arr[:] = arr.reshape(36, 40, 48)[:, :, ::-1].ravel()  # mirror x in place
+    image.Modified()
+    imgs = simple(image, p)
+    imgs["ours"] = scenes.to_rgb8(scenes.image_to_numpy(v.GetMapper().RenderToImage(ren, v)))
+    check(imgs)
+
+
+# ---------------------------------------------------------------- shading and lights
+def test_opacity_unit_distance():
+    # TestGPUVolumeRayCastMapper, TestGPURayCastCameraInsideSmallSpacing
+    check(simple(blobs(), prop(max_opacity=0.3, unit=4.0)))
+
+
+@pytest.mark.xfail(strict=True, raises=AssertionError, reason=(
+    "specular at SpecularPower 128 about half FP's (blue channel: ours adds 11 grey levels, FP 24; "
+    "brightness 0.886); diffuse alone matches (RMS 3.1)"))
+def test_light_components():
+    # TestFixedPointRayCastLightComponents: a headlight with a black ambient, grey diffuse and
+    # blue specular colour; SpecularPower 128
+    def lights(ren):
+        l = vtkLight()
+        l.SetAmbientColor(0.0, 0.0, 0.0)
+        l.SetDiffuseColor(0.5, 0.5, 0.5)
+        l.SetSpecularColor(0.0, 0.0, 1.0)
+        l.SetLightTypeToHeadlight()
+        ren.AddLight(l)
+
+    p = prop(shade=True, material=(0.2, 0.8, 1.0, 128.0))
+    check(simple(blobs(), p, lights=lights))
+
+
+def test_light_kit_on_an_opaque_surface():
+    # TestGPURayCastVolumeLightKit
+    from vtkmodules.vtkRenderingCore import vtkLightKit
+
+    p = prop(300.0, 500.0, 1.0, shade=True, material=(0.2, 0.7, 0.4, 15.0))
+    check(simple(blobs(), p, lights=lambda ren: vtkLightKit().AddLightsToRenderer(ren),
+                 camera=lambda ren, v: scenes.look_at_volume(ren, v[0].GetMapper().GetInput(), 30.0, 20.0)))
+
+
+def test_positional_light():
+    # TestGPURayCastPositionalLights (FP: a positional light shades as a directional one)
+    def lights(ren):
+        cam = ren.GetActiveCamera()
+        l = vtkLight()
+        l.SetLightTypeToSceneLight()
+        l.SetPositional(1)
+        l.SetConeAngle(180.0)
+        fp = np.array(cam.GetFocalPoint())
+        l.SetPosition(*(fp + np.array([-60.0, -200.0, 40.0])))
+        l.SetFocalPoint(*fp)
+        ren.AddLight(l)
+
+    check(simple(blobs(), prop(300.0, 500.0, 1.0, shade=True), lights=lights))
+
+
+def test_final_color_window_level():
+    # TestFinalColorWindowLevel, TestSmartVolumeMapperWindowLevel. The GPU mapper has no final
+    # window / level: with L = W / 2 the formula is clamp(c / W), applied to its 8-bit image.
+    image, p, w = blobs(), prop(), 0.6
+
+    def build(kind):
+        v = volume(kind, image, p)
+        if kind != "gpu":
+            v.GetMapper().SetFinalColorWindow(w)
+            v.GetMapper().SetFinalColorLevel(w / 2)
+        return [v], []
+
+    imgs = render(build)
+    imgs["gpu"] = np.clip(np.rint(imgs["gpu"] / w), 0, 255).astype(np.uint8)
+    check(imgs)
+
+
+# ---------------------------------------------------------------- not supported yet
+def gradient_opacity(p):
+    """Keeps the flat insides, removes the steep surfaces (gradient magnitude in scalar units per mean voxel)."""
+    g = vtkPiecewiseFunction()
+    g.AddPoint(0.0, 1.0)
+    g.AddPoint(60.0, 1.0)
+    g.AddPoint(200.0, 0.0)
+    p.SetGradientOpacity(g)
+    return p
+
+
+@pytest.mark.xfail(strict=True, raises=AssertionError, reason="gradient opacity " + NOT_YET)
+@pytest.mark.parametrize("shade", [False, True])
+def test_gradient_opacity(shade):
+    # TestGPURayCastGradientOpacity, TestGPURayCastGradientOpacityLight, TestFixedPointRayCasterNearest
+    check(simple(blobs(), gradient_opacity(prop(200.0, 1000.0, 0.3, shade=shade))))
+
+
+def components(n, dtype=np.float32):
+    """n components of blobs-like volumes: the big ball, the bar, the small ball, a ramp in x."""
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+
+    base = vtk_to_numpy(blobs().GetPointData().GetScalars()).reshape(36, 40, 48)
+    z, y, x = np.mgrid[0:36, 0:40, 0:48].astype(np.float32)
+    parts = [base * (x < 30), base * (x >= 30), base[:, ::-1, :], 1000.0 * x / 47.0][:n]
+    a = np.stack(parts, axis=-1).astype(dtype)
+    img = vtkImageData()
+    img.SetDimensions(48, 40, 36)
+    img.GetPointData().SetScalars(numpy_to_vtk(np.ascontiguousarray(a.reshape(-1, n)), deep=1))
+    return img
+
+
+def _component_prop(n, independent):
+    p = prop()
+    p.SetIndependentComponents(int(independent))
+    if independent:
+        for i, rgb in enumerate([(1, 0.2, 0.2), (0.2, 1, 0.2), (0.2, 0.3, 1), (1, 1, 0.3)][:n]):
+            o = vtkPiecewiseFunction()
+            o.AddPoint(250.0, 0.0)
+            o.AddPoint(750.0, 0.6)
+            c = vtkColorTransferFunction()
+            c.AddRGBPoint(0.0, *rgb)
+            c.AddRGBPoint(1000.0, *rgb)
+            p.SetScalarOpacity(i, o)
+            p.SetColor(i, c)
+            p.SetComponentWeight(i, (1.0, 0.5, 0.8, 0.3)[i])
+    return p
+
+
+@pytest.mark.xfail(strict=True, reason="several independent components " + NOT_YET)
+@pytest.mark.parametrize("n", [2, 3])
+def test_independent_components_with_weights(n):
+    # TestGPURayCastTwo/ThreeComponentsIndependent, TestGPURayCastIndependentComponent.py
+    check(simple(components(n), _component_prop(n, True)))
+
+
+@pytest.mark.xfail(strict=True, reason="two dependent components " + NOT_YET)
+def test_two_dependent_components():
+    # TestGPURayCastTwoComponentsDependent: colour from component 0, opacity from component 1
+    check(simple(components(2), _component_prop(2, False)))
+
+
+@pytest.mark.xfail(strict=True, reason="four dependent components (RGBA) " + NOT_YET)
+def test_four_dependent_components_rgba():
+    # TestGPURayCastFourComponentsComposite, TestFixedPointRayCasterNearest (RGBA rows)
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+
+    base = vtk_to_numpy(blobs().GetPointData().GetScalars()).reshape(36, 40, 48)
+    z, y, x = np.mgrid[0:36, 0:40, 0:48]
+    rgba = np.stack([255 * x / 47, 255 * y / 39, 255 * z / 35, base * 0.255], axis=-1).astype(np.uint8)
+    img = vtkImageData()
+    img.SetDimensions(48, 40, 36)
+    img.GetPointData().SetScalars(numpy_to_vtk(np.ascontiguousarray(rgba.reshape(-1, 4)), deep=1))
+    p = prop(60.0, 190.0, 0.8)
+    p.IndependentComponentsOff()
+    check(simple(img, p))
