@@ -366,7 +366,7 @@ SCALE = ("vtkVolume scale: our opacity is per world unit, FP's and the GPU's per
 
 
 @pytest.mark.parametrize("how, shade", [
-    ("origin-position", False), ("rotate", True), ("user-matrix", True),
+    ("origin-position", False), ("mirror", False), ("rotate", True), ("user-matrix", True),
     pytest.param("rotate", False, marks=pytest.mark.xfail(
         strict=True, raises=AssertionError, reason=RESLICED.format(7.9, 7.4, "8.9 vs 7.1"))),
     pytest.param("user-matrix", False, marks=pytest.mark.xfail(
@@ -391,6 +391,8 @@ def test_volume_matrix(how, shade):
             v.SetPosition(5.0, -3.0, 2.0)
         elif how == "scale":
             v.SetScale(1.5)
+        elif how == "mirror":  # TestGPURayCastVolumeOrientation
+            v.SetScale(-1.0, 1.0, 1.0)
         else:
             t = vtkTransform()
             t.Translate(4.0, 2.0, -3.0)
@@ -704,20 +706,20 @@ def _component_prop(n, independent):
     return p
 
 
-@pytest.mark.xfail(strict=True, reason="several independent components " + NOT_YET)
+@pytest.mark.xfail(strict=True, raises=AssertionError, reason="several independent components " + NOT_YET)
 @pytest.mark.parametrize("n", [2, 3])
 def test_independent_components_with_weights(n):
     # TestGPURayCastTwo/ThreeComponentsIndependent, TestGPURayCastIndependentComponent.py
     check(simple(components(n), _component_prop(n, True)))
 
 
-@pytest.mark.xfail(strict=True, reason="two dependent components " + NOT_YET)
+@pytest.mark.xfail(strict=True, raises=AssertionError, reason="two dependent components " + NOT_YET)
 def test_two_dependent_components():
     # TestGPURayCastTwoComponentsDependent: colour from component 0, opacity from component 1
     check(simple(components(2), _component_prop(2, False)))
 
 
-@pytest.mark.xfail(strict=True, reason="four dependent components (RGBA) " + NOT_YET)
+@pytest.mark.xfail(strict=True, raises=AssertionError, reason="four dependent components (RGBA) " + NOT_YET)
 def test_four_dependent_components_rgba():
     # TestGPURayCastFourComponentsComposite, TestFixedPointRayCasterNearest (RGBA rows)
     from vtkmodules.util.numpy_support import vtk_to_numpy
