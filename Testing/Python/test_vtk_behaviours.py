@@ -668,8 +668,10 @@ def gradient_opacity(p):
     return p
 
 
-@pytest.mark.xfail(strict=True, raises=AssertionError, reason="gradient opacity " + NOT_YET)
-@pytest.mark.parametrize("shade", [False, True])
+@pytest.mark.parametrize("shade", [False, pytest.param(True, marks=pytest.mark.xfail(
+    strict=True, raises=AssertionError,
+    reason="shaded, 0.57x FP's brightness (GPU 1.13x): the flat insides the function keeps have no "
+           "gradient here; FP takes their normals from 2-3 voxels away (unshaded: 6.99 vs GPU 7.93, passes)"))])
 def test_gradient_opacity(shade):
     # TestGPURayCastGradientOpacity, TestGPURayCastGradientOpacityLight, TestFixedPointRayCasterNearest
     check(simple(blobs(), gradient_opacity(prop(200.0, 1000.0, 0.3, shade=shade))))
