@@ -10,8 +10,9 @@
 
 namespace slitlight
 {
-void BuildTables(vtkVolumeProperty* property, vtkPiecewiseFunction* scattering, double lo,
-  double hi, int tableSize, double step, bool shadows, bool shade, Tables& tab)
+void BuildTables(vtkVolumeProperty* property, int component, double weight,
+  vtkPiecewiseFunction* scattering, double lo, double hi, int tableSize, double step, bool shadows,
+  bool shade, Tables& tab)
 {
   const int n = std::max(tableSize, 2);
   tab.size = n;
@@ -26,11 +27,11 @@ void BuildTables(vtkVolumeProperty* property, vtkPiecewiseFunction* scattering, 
   tab.litWeight.assign(n, 1.0f);
   tab.explicitScattering = scattering != nullptr;
 
-  vtkPiecewiseFunction* opacity = property->GetScalarOpacity(0);
-  const bool grey = property->GetColorChannels(0) == 1;
-  vtkPiecewiseFunction* greyTF = grey ? property->GetGrayTransferFunction(0) : nullptr;
-  vtkColorTransferFunction* rgbTF = grey ? nullptr : property->GetRGBTransferFunction(0);
-  double unit = property->GetScalarOpacityUnitDistance(0);
+  vtkPiecewiseFunction* opacity = property->GetScalarOpacity(component);
+  const bool grey = property->GetColorChannels(component) == 1;
+  vtkPiecewiseFunction* greyTF = grey ? property->GetGrayTransferFunction(component) : nullptr;
+  vtkColorTransferFunction* rgbTF = grey ? nullptr : property->GetRGBTransferFunction(component);
+  double unit = property->GetScalarOpacityUnitDistance(component);
   if (!(unit > 0.0))
   {
     unit = 1.0;
@@ -41,7 +42,7 @@ void BuildTables(vtkVolumeProperty* property, vtkPiecewiseFunction* scattering, 
   for (int i = 0; i < n; ++i)
   {
     const double s = lo + (hi - lo) * i / (n - 1.0);
-    double a = opacity->GetValue(s);
+    double a = opacity->GetValue(s) * weight;
     a = std::isfinite(a) ? std::min(std::max(a, 0.0), 1.0) : 0.0;
     // VTK's opacity correction: the opacity of a step of length `step`.
     const double aView = 1.0 - std::pow(1.0 - a, exponent);
@@ -58,7 +59,8 @@ void BuildTables(vtkVolumeProperty* property, vtkPiecewiseFunction* scattering, 
     {
       rgbTF->GetColor(s, rgb);
     }
-    const double fs = scattering ? std::min(std::max(scattering->GetValue(s), 0.0), 1.0) : 0.0;
+    const double fsValue = scattering ? scattering->GetValue(s) : 0.0;
+    const double fs = std::isfinite(fsValue) ? std::min(std::max(fsValue, 0.0), 1.0) : 0.0;
     tab.scatteringPerUnit[i] = static_cast<float>(fs);
     // An explicit f_s over one step, seen through the step's own absorption.
     const double fsStep = detail::ExplicitScattering(fs, tab.extinction[i], step, unit);

@@ -10,7 +10,8 @@ class vtkVolumeProperty;
 namespace slitlight
 {
 /**
- * Samples the property's transfer functions (component 0) at tableSize
+ * Samples the property's transfer functions (of `component`, its opacity
+ * times `weight`, as VTK weighs independent components) at tableSize
  * scalars spread over the density window [lo, hi]. step is the view-ray
  * sample distance; opacities are corrected from ScalarOpacityUnitDistance
  * to it, as VTK's mappers do. f_s is `scattering` when given; without
@@ -18,8 +19,9 @@ namespace slitlight
  * unshaded opacity x colour when not. With shadows, the light a step
  * absorbs before it scatters is accounted for (Tables::litWeight).
  */
-void BuildTables(vtkVolumeProperty* property, vtkPiecewiseFunction* scattering, double lo,
-  double hi, int tableSize, double step, bool shadows, bool shade, Tables& tables);
+void BuildTables(vtkVolumeProperty* property, int component, double weight,
+  vtkPiecewiseFunction* scattering, double lo, double hi, int tableSize, double step, bool shadows,
+  bool shade, Tables& tables);
 }
 
 #endif

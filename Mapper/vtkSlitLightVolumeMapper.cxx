@@ -225,6 +225,7 @@ struct vtkSlitLightVolumeMapper::FrameState
   slitlight::Blend blend = slitlight::Blend::Composite;
   double window[2] = { 0.0, 0.0 };
   bool shade = false;
+  double weight = 1.0; // the component's weight
   bool needGradients = false; // shading or gradient opacity
   vtkCamera* cam = nullptr;
   vtkNew<vtkCamera> parallel; // the parallel view that orients the slice planes
@@ -321,7 +322,9 @@ bool vtkSlitLightVolumeMapper::CheckInput(FrameState& f)
     vtkErrorMacro("The renderer has no size: set the render window's size.");
     return false;
   }
-  f.shade = f.property->GetShade(0) != 0;
+  f.shade = f.property->GetShade(f.component) != 0;
+  // An independent component's weight scales its opacity (VTK's weighted components).
+  f.weight = f.scalars->GetNumberOfComponents() > 1 ? f.property->GetComponentWeight(f.component) : 1.0;
   return true;
 }
 
@@ -553,13 +556,13 @@ namespace
 /// vtkFixedPointVolumeRayCastMapper's rule: a gradient opacity function
 /// counts unless it is disabled or constant 1 (VTK's mappers store such a
 /// function in every property they render: HasGradientOpacity is then true).
-bool UsesGradientOpacity(vtkVolumeProperty* property)
+bool UsesGradientOpacity(vtkVolumeProperty* property, int component)
 {
-  if (!property->HasGradientOpacity(0) || property->GetDisableGradientOpacity(0))
+  if (!property->HasGradientOpacity(component) || property->GetDisableGradientOpacity(component))
   {
     return false;
   }
-  vtkPiecewiseFunction* g = property->GetStoredGradientOpacity(0);
+  vtkPiecewiseFunction* g = property->GetStoredGradientOpacity(component);
   return g && (std::string(g->GetType()) != "Constant" || g->GetValue(0.0) != 1.0);
 }
 }
@@ -574,6 +577,18 @@ void vtkSlitLightVolumeMapper::SelectLight(FrameState& f)
   lights->InitTraversal();
   for (vtkLight* l = lights->GetNextItem(); l; l = lights->GetNextItem())
   {
+    double p[3];
+    l->GetTransformedPosition(p);
+    if (l->GetPositional() && !(std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2])))
+    {
+      if (l->GetSwitch() && !this->WarnedLightPosition)
+      {
+        vtkWarningMacro("A positional light's position is not finite (" << p[0] << ", " << p[1] << ", "
+                                                                        << p[2] << "): it is not used.");
+        this->WarnedLightPosition = true;
+      }
+      continue;
+    }
     if (l->GetSwitch())
     {
       on.push_back(l);
@@ -614,8 +629,12 @@ void vtkSlitLightVolumeMapper::SelectLight(FrameState& f)
       lo = glm::min(lo, glm::dvec3(w[0], w[1], w[2]));
       hi = glm::max(hi, glm::dvec3(w[0], w[1], w[2]));
     }
-    f.farTravel = 0.5 * (lo + hi) - glm::dvec3(p[0], p[1], p[2]);
-    f.farLight = glm::length(f.farTravel) > 1e6 * std::max(glm::length(hi - lo), f.minSpacing);
+    // (scaled first: the length of (1e300, 1e300, 0) overflows)
+    const glm::dvec3 travel = 0.5 * (lo + hi) - glm::dvec3(p[0], p[1], p[2]);
+    const double big = std::max(std::abs(travel.x), std::max(std::abs(travel.y), std::abs(travel.z)));
+    const glm::dvec3 unit = big > 0.0 ? travel / big : glm::dvec3(0.0, 1.0, 0.0);
+    f.farLight = !(glm::length(unit) * (big / 1e6) <= std::max(glm::length(hi - lo), f.minSpacing));
+    f.farTravel = f.farLight ? glm::normalize(unit) : travel;
   }
 }
 
@@ -757,9 +776,9 @@ bool vtkSlitLightVolumeMapper::PerSubVolumeInitialization(FrameState& f)
   kernel.view.persp.enabled = f.perspective;
   kernel.view.tilted = f.tilted;
   this->SetUpDepth(f);
-  kernel.refl.diffuse = static_cast<float>(f.property->GetDiffuse(0));
-  kernel.refl.specular = static_cast<float>(f.property->GetSpecular(0));
-  kernel.refl.power = static_cast<float>(f.property->GetSpecularPower(0));
+  kernel.refl.diffuse = static_cast<float>(f.property->GetDiffuse(f.component));
+  kernel.refl.specular = static_cast<float>(f.property->GetSpecular(f.component));
+  kernel.refl.power = static_cast<float>(f.property->GetSpecularPower(f.component));
   kernel.PrepareFrame(this->Impl->frameTables);
   return true;
 }
@@ -820,6 +839,9 @@ void vtkSlitLightVolumeMapper::SetUpKernelLight(FrameState& f)
     const glm::dvec2 inPlane(glm::dot(f.farTravel, f.frame.right), glm::dot(f.farTravel, f.frame.dop));
     kernel.light.direction =
       glm::length(inPlane) > 0.0 ? inPlane / glm::length(inPlane) : glm::dvec2(0.0, 1.0);
+    // shaded along its own direction, as any directional light
+    kernel.light.toLight = -glm::vec3(glm::dot(f.farTravel, f.frame.right), glm::dot(f.farTravel, f.frame.dop),
+      glm::dot(f.farTravel, f.frame.up));
   }
 }
 
@@ -841,7 +863,7 @@ void vtkSlitLightVolumeMapper::SetUpFillLights(FrameState& f)
     l->GetAmbientColor(rgb);
     ambient += slitlight::LightColor(rgb, l->GetIntensity());
   }
-  kernel.light.ambient = f.shade ? glm::vec3(ambient * f.property->GetAmbient(0)) : glm::vec3(0.0f);
+  kernel.light.ambient = f.shade ? glm::vec3(ambient * f.property->GetAmbient(f.component)) : glm::vec3(0.0f);
   slitlight::FillLights& fill = kernel.fill;
   fill.count = 0;
   for (vtkLight* l : f.fills)
@@ -862,14 +884,19 @@ void vtkSlitLightVolumeMapper::SetUpGradientOpacity(FrameState& f)
   slitlight::GradientOpacity& go = f.kernel.go;
   go = slitlight::GradientOpacity();
   f.needGradients = f.shade;
-  const double range = f.window[1] - f.window[0];
-  if (!UsesGradientOpacity(f.property) || !(range > 0.0) || f.blend != slitlight::Blend::Composite)
+  if (!UsesGradientOpacity(f.property, f.component) || f.blend != slitlight::Blend::Composite)
   {
     return;
   }
+  // The table spans a quarter of the data's range (not the window's); a
+  // constant volume has no gradient: the function's value at 0 everywhere.
+  double range[2];
+  f.scalars->GetFiniteRange(range, f.component);
+  const double width = range[1] - range[0];
+  const int size = width > 0.0 ? 256 : 1;
   std::vector<float>& table = this->Impl->gradientOpacity;
-  table.resize(256);
-  f.property->GetGradientOpacity(0)->GetTable(0.0, 0.25 * range, 256, table.data());
+  table.resize(size);
+  f.property->GetGradientOpacity(f.component)->GetTable(0.0, 0.25 * std::max(width, 0.0), size, table.data());
   for (float& v : table)
   {
     v = v > 0.0f ? std::min(v, 1.0f) : 0.0f; // (NaN: 0)
@@ -877,9 +904,11 @@ void vtkSlitLightVolumeMapper::SetUpGradientOpacity(FrameState& f)
   const double* spacing = f.input->GetSpacing();
   const double average = (std::abs(spacing[0]) + std::abs(spacing[1]) + std::abs(spacing[2])) / 3.0;
   go.table = table.data();
-  go.size = 256;
-  // |grad density| (world) x range = scalar units per world unit
-  go.scale = static_cast<float>(std::min(255.0 * average / 0.25, 1e30));
+  go.size = size;
+  // |grad density| (world) x the window's width = scalar units per world
+  // unit; x the average spacing, per voxel; / (a quarter of the range) x 255.
+  const double windowWidth = f.window[1] - f.window[0];
+  go.scale = width > 0.0 ? static_cast<float>(std::min(255.0 * average * windowWidth / (0.25 * width), 1e30)) : 0.0f;
   f.needGradients = true;
 }
 
@@ -892,11 +921,11 @@ void vtkSlitLightVolumeMapper::UpdateTables(FrameState& f)
   const std::array<double, 8> tablesKey = { static_cast<double>(f.property->GetMTime()),
     this->ScatteringFunction ? static_cast<double>(this->ScatteringFunction->GetMTime()) : -1.0,
     f.window[0], f.window[1], f.step, static_cast<double>(this->LookupTableSize),
-    static_cast<double>(this->Shadows != 0) + 2.0 * f.shade,
+    static_cast<double>(this->Shadows != 0) + 2.0 * f.shade + 4.0 * f.component + 64.0 * f.weight,
     static_cast<double>(reinterpret_cast<uintptr_t>(this->ScatteringFunction)) };
   if (tablesKey != impl.tablesKey || impl.tablesProperty != f.property)
   {
-    slitlight::BuildTables(f.property, this->ScatteringFunction, f.window[0], f.window[1],
+    slitlight::BuildTables(f.property, f.component, f.weight, this->ScatteringFunction, f.window[0], f.window[1],
       this->LookupTableSize, f.step, this->Shadows != 0, f.shade, impl.tables);
     impl.tablesKey = tablesKey;
     impl.tablesProperty = f.property;
@@ -1053,6 +1082,15 @@ void vtkSlitLightVolumeMapper::ApplyFinalColorWindowLevel(FrameState& f)
   {
     return;
   }
+  if (!(std::isfinite(this->FinalColorWindow) && this->FinalColorWindow != 0.0f &&
+        std::isfinite(this->FinalColorLevel)))
+  {
+    vtkErrorMacro("FinalColorWindow " << this->FinalColorWindow << " / FinalColorLevel "
+                                      << this->FinalColorLevel
+                                      << ": the window must be finite and not 0, the level finite; "
+                                         "the image is left as rendered.");
+    return;
+  }
   const float scale = 1.0f / this->FinalColorWindow;
   const float bias = 0.5f - this->FinalColorLevel / this->FinalColorWindow;
   float* out = this->Impl->rgba->GetPointer(0);
@@ -1063,7 +1101,8 @@ void vtkSlitLightVolumeMapper::ApplyFinalColorWindowLevel(FrameState& f)
         float* px = out + 4 * p;
         for (int c = 0; c < 3; ++c)
         {
-          px[c] = std::min(std::max(px[c] * scale + bias * px[3], 0.0f), 1.0f);
+          const float v = px[c] * scale + bias * px[3];
+          px[c] = v > 0.0f ? std::min(v, 1.0f) : 0.0f; // (1e30 x 1e-30 rounding: NaN is 0)
         }
       }
     });
@@ -1104,7 +1143,8 @@ vtkDataArray* vtkSlitLightVolumeMapper::SelectScalars(vtkImageData* input,
     int chosen = -1, nonZero = 0;
     for (int c = 0; c < n && c < VTK_MAX_VRCOMP; ++c)
     {
-      if (property->GetComponentWeight(c) != 0.0)
+      const double weight = property->GetComponentWeight(c);
+      if (weight > 0.0 && std::isfinite(weight)) // (a NaN or negative weight counts as 0)
       {
         chosen = c;
         ++nonZero;
@@ -1114,7 +1154,8 @@ vtkDataArray* vtkSlitLightVolumeMapper::SelectScalars(vtkImageData* input,
     {
       vtkErrorMacro("The scalars have " << n
                                         << " components: turn the property's IndependentComponents on "
-                                           "and give one component weight 1 and the others 0.");
+                                           "and give one component a weight above 0 and the others 0 "
+                                           "(several weighted components are not supported yet).");
       return nullptr;
     }
     component = chosen;

@@ -444,6 +444,7 @@ protected:
   bool LastRenderAborted = false;
   bool WarnedDirectionalOffPlane = false;
   bool WarnedLights = false;
+  bool WarnedLightPosition = false;
   bool WarnedGradientOpacity = false;
 
   /// The image, with view rays stopped at depth (a depth buffer of the

@@ -9,6 +9,7 @@ a non-zero exit status; VTK's own messages are caught and never printed as
 they are.
 """
 import argparse
+import re
 import math
 import os
 import sys
@@ -96,7 +97,13 @@ def _sign(text):
 
 
 class ArgumentParser(argparse.ArgumentParser):
-    """argparse, with its errors as one ``slitlight: error:`` line (exit status 2)."""
+    """argparse, with its errors as one ``slitlight: error:`` line (exit status 2),
+    and negative numbers in any notation (-1e3, -inf) taken as values, not options."""
+
+    def __init__(self, *args, **kwargs):
+        super().__init__(*args, **kwargs)
+        # (argparse's own pattern knows -12 and -1.5 only)
+        self._negative_number_matcher = re.compile(r"^-(\d+\.?\d*|\.\d+)([eE][-+]?\d+)?$|^-(inf|nan)$", re.I)
 
     def error(self, message):
         self.exit(2, f"{PROG}: error: {one_line(message)} (see {self.prog} --help)\n")

@@ -253,6 +253,8 @@ def test_one_component_of_a_multi_component_array_is_selected_by_the_weights():
     s = Scene(img, prop, 32, 32)
     errors = Errors(s.mapper)
     prop.IndependentComponentsOn()
+    prop.SetScalarOpacity(1, prop.GetScalarOpacity(0))  # (each component has its own functions)
+    prop.SetColor(1, prop.GetRGBTransferFunction(0))
     prop.SetComponentWeight(0, 0.0)
     prop.SetComponentWeight(1, 1.0)
     np.testing.assert_array_equal(s.render(), single)
