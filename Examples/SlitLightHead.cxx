@@ -3,8 +3,8 @@
 //   SlitLightHead [volume.mhd] [--frames N]     (no file: the embedded phantom)
 //
 // The head stands on a plate with a sphere beside it (ordinary VTK actors);
-// the camera is parallel, the only projection in which the mapper intermixes
-// opaque geometry. Drag to rotate; the arrow keys move the positional slit
+// the camera is parallel (the mapper intermixes opaque geometry in either
+// projection). Drag to rotate; the arrow keys move the positional slit
 // light left/right and farther/nearer in the camera's frame, so the shadows
 // on the head move. 'q' quits. --frames N renders N frames, moving the light
 // one step to the right each frame, and exits by itself (for tests).
