@@ -67,6 +67,7 @@ struct SliceLookup
   float zMax = 0.0f;
   const float *d0 = nullptr, *d1 = nullptr; // the plane's two slices (the same for OnSlice)
   const float *g0 = nullptr, *g1 = nullptr; // their gradients (3 per voxel), or null
+  const float *c0 = nullptr, *c1 = nullptr; // their colours (Volume::colour), or null
   float f = 0.0f;                           // weight of d1
   int nx = 1;
   int di = 0, dj = 0;                       // offsets to the next voxel in x and y (0 for one voxel)
@@ -135,6 +136,8 @@ struct SliceLookup
     }
     g0 = v.gradient ? v.gradient + 3 * plane.k0 * slice : nullptr;
     g1 = v.gradient ? v.gradient + 3 * plane.k1 * slice : nullptr;
+    c0 = v.colour ? v.colour + 3 * k0 * slice : nullptr; // (the density's slices: nearest too)
+    c1 = v.colour ? v.colour + 3 * k1 * slice : nullptr;
   }
 
   /// A tilted plane: the slices around index height z become the plane's.
@@ -151,6 +154,8 @@ struct SliceLookup
       d1 = vol->density + k1 * slice;
       g0 = vol->gradient ? vol->gradient + 3 * k * slice : nullptr;
       g1 = vol->gradient ? vol->gradient + 3 * k1 * slice : nullptr;
+      c0 = vol->colour ? vol->colour + 3 * k * slice : nullptr;
+      c1 = vol->colour ? vol->colour + 3 * k1 * slice : nullptr;
       if (vol->emptyRadius)
       {
         occ0 = vol->emptyRadius + k * blocks;
@@ -460,6 +465,18 @@ struct SliceLookup
     return S == Sampling::OnSlice ? a : Lerp4(a, this->Bilinear3(g1, c), f);
   }
 
+  /// The interpolated colour of dependent components (c0 set): as the
+  /// gradient, or the nearest voxel's for nearest-neighbour densities.
+  SLITLIGHT_INLINE vec4a Colour(const Cell& c) const
+  {
+    if (S == Sampling::Nearest)
+    {
+      return Load4(c0 + 3 * (static_cast<size_t>(c.y + 0.5f) * nx + static_cast<size_t>(c.x + 0.5f)));
+    }
+    const vec4a a = this->Bilinear3(c0, c);
+    return S == Sampling::OnSlice ? a : Lerp4(a, this->Bilinear3(c1, c), f);
+  }
+
   /// One slice's gradient at c (named functions, not lambdas: GCC left a
   /// lambda here out of line). Each corner is read as four floats, its xyz
   /// and the next voxel's x (the gradient array has a float of padding), so
@@ -506,6 +523,8 @@ struct LitBatch
   float u[Size] = {}, t[Size] = {}; // positions in the plane (positional light only)
   float incident[Size];
   float go[Size];           // gradient opacity factors (1 without)
+  vec4a colour[Size];       // dependent components: the samples' colours
+  bool coloured = false;    // colour holds them
   int idx[Size], ray[Size]; // table entries, view rays
   Acc T[Size];              // each view ray's transmittance in front of the sample
   int n = 0;
@@ -544,13 +563,26 @@ struct Emitter
     const float factor = go ? this->OpacityFactor(g) : 1.0f;
     if (H == Shading::Off)
     {
-      this->Emit(r, r.T, idx, incident, glm::vec2(0.0f), factor);
+      if (look.c0)
+      {
+        const vec4a colour = look.Colour(c);
+        this->Emit(r, r.T, idx, incident, glm::vec2(0.0f), factor, &colour);
+      }
+      else
+      {
+        this->Emit(r, r.T, idx, incident, glm::vec2(0.0f), factor);
+      }
       r.T *= Acc(1) - factor * viewAlpha[idx];
       return factor;
     }
     const int k = b.n++;
     b.g[k] = g;
     b.go[k] = factor;
+    if (look.c0)
+    {
+      b.colour[k] = look.Colour(c);
+    }
+    b.coloured = look.c0 != nullptr;
     if (Positional)
     {
       b.u[k] = u;
@@ -585,38 +617,47 @@ struct Emitter
     shader.PhongN(b.g, b.u, b.t, (b.n + 3) / 4 * 4, wx, wy);
     for (int k = 0; k < b.n; ++k)
     {
-      this->Emit(rays[b.ray[k]], b.T[k], b.idx[k], b.incident[k], glm::vec2(wx[k], wy[k]), b.go[k]);
+      this->Emit(rays[b.ray[k]], b.T[k], b.idx[k], b.incident[k], glm::vec2(wx[k], wy[k]), b.go[k],
+        b.coloured ? &b.colour[k] : nullptr);
     }
     if (fill)
     {
       for (int k = 0; k < b.n; ++k)
       {
-        this->EmitFill(rays[b.ray[k]], b.T[k] * b.go[k], b.idx[k], b.g[k]);
+        this->EmitFill(rays[b.ray[k]], b.T[k] * b.go[k], b.idx[k], b.g[k], b.coloured ? &b.colour[k] : nullptr);
       }
     }
     b.n = 0;
   }
 
-  /// The unshadowed fill lights' reflection of a sample with index gradient g.
+  /// The unshadowed fill lights' reflection of a sample with index gradient
+  /// g (colour: dependent components' colour, which tints the diffuse term).
   template <typename Acc>
-  void EmitFill(ViewRay<Acc>& ray, Acc T, int idx, const vec4a& g) const
+  void EmitFill(ViewRay<Acc>& ray, Acc T, int idx, const vec4a& g, const vec4a* colour) const
   {
     vec4a d, sp;
     shader.Fill(*fill, g, d, sp);
     const SampleLight& sl = sampleLight[idx];
-    const vec4a e = d * sl.fillDiffuse + sp * sl.fillSpecular;
+    const vec4a e = colour ? d * sl.fillDiffuse * *colour + sp * sl.fillSpecular
+                           : d * sl.fillDiffuse + sp * sl.fillSpecular;
     ray.r += T * e.x;
     ray.g += T * e.y;
     ray.b += T * e.z;
   }
 
   /// The light of entry idx with Phong weights w and gradient opacity
-  /// factor, through transmittance T, into ray.
+  /// factor, through transmittance T, into ray. colour (dependent
+  /// components; the tables are white then) tints all but the specular term.
   template <typename Acc>
-  SLITLIGHT_INLINE void Emit(
-    ViewRay<Acc>& ray, Acc T, int idx, float incident, const glm::vec2& w, float factor) const
+  SLITLIGHT_INLINE void Emit(ViewRay<Acc>& ray, Acc T, int idx, float incident, const glm::vec2& w,
+    float factor, const vec4a* colour = nullptr) const
   {
     const SampleLight& sl = sampleLight[idx];
+    if (colour)
+    {
+      this->EmitTinted(ray, T, sl, incident, w, factor, *colour);
+      return;
+    }
     vec4a lit = sl.scatter;
     if (H != Shading::Off && incident > 0.0f)
     {
@@ -627,6 +668,27 @@ struct Emitter
       }
     }
     const vec4a e = factor * (incident * lit + sl.ambient);
+    ray.r += T * e.x;
+    ray.g += T * e.y;
+    ray.b += T * e.z;
+  }
+
+  /// Emit's light tinted by a sample's colour: scattering, diffuse and
+  /// ambient times the colour, the specular highlight not (as VTK).
+  template <typename Acc>
+  SLITLIGHT_INLINE void EmitTinted(ViewRay<Acc>& ray, Acc T, const SampleLight& sl, float incident,
+    const glm::vec2& w, float factor, const vec4a& colour) const
+  {
+    vec4a tinted = sl.scatter, specular(0.0f);
+    if (H != Shading::Off && incident > 0.0f)
+    {
+      tinted += w.x * sl.diffuse;
+      if (H == Shading::Phong)
+      {
+        specular = w.y * sl.specular;
+      }
+    }
+    const vec4a e = factor * ((incident * tinted + sl.ambient) * colour + incident * specular);
     ray.r += T * e.x;
     ray.g += T * e.y;
     ray.b += T * e.z;

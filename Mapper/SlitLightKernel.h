@@ -53,6 +53,10 @@ struct Volume
 {
   const float* density = nullptr;  // x fastest, then y, then z
   const float* gradient = nullptr; // 3 per voxel, d(density)/d(index); null when unshaded
+  // Dependent components: each voxel's rgb (3 per voxel, and a float of
+  // padding at the end, as the gradient), which tints the tables' white
+  // colour; null for one component (the tables' colour).
+  const float* colour = nullptr;
   int dims[3] = { 0, 0, 0 };
   Region region;                   // what cropping and clipping leave
   bool nearest = false;            // nearest-neighbour instead of (tri)linear interpolation
@@ -526,7 +530,26 @@ struct Plane
   }
 
   /// Trilinear gradient in index units (central differences were precomputed).
-  glm::vec3 Gradient(double x, double y) const
+  glm::vec3 Gradient(double x, double y) const { return this->Trilinear3(vol->gradient, x, y); }
+
+  /// The voxels' colour (Volume::colour) at in-plane index (x, y): trilinear,
+  /// or the nearest voxel's.
+  glm::vec3 Colour(double x, double y) const
+  {
+    if (vol->nearest)
+    {
+      const int nx = vol->dims[0], ny = vol->dims[1];
+      const size_t i = static_cast<size_t>(std::min(std::max(x, 0.0), nx - 1.0) + 0.5);
+      const size_t j = static_cast<size_t>(std::min(std::max(y, 0.0), ny - 1.0) + 0.5);
+      const float* p = vol->colour + 3 * ((static_cast<size_t>(f < 0.5f ? k0 : k1) * ny + j) * nx + i);
+      return glm::vec3(p[0], p[1], p[2]);
+    }
+    return this->Trilinear3(vol->colour, x, y);
+  }
+
+private:
+  /// A field of 3 floats per voxel, trilinear at (x, y) between the plane's slices.
+  glm::vec3 Trilinear3(const float* field, double x, double y) const
   {
     const int nx = vol->dims[0], ny = vol->dims[1];
     int i = std::min(static_cast<int>(x), std::max(nx - 2, 0));
@@ -534,7 +557,7 @@ struct Plane
     const float fx = static_cast<float>(x - i), fy = static_cast<float>(y - j);
     const int di = nx > 1 ? 3 : 0, dj = ny > 1 ? 3 * nx : 0;
     auto bilinear = [&](int k) {
-      const float* p = vol->gradient + 3 * ((static_cast<size_t>(k) * ny + j) * nx + i);
+      const float* p = field + 3 * ((static_cast<size_t>(k) * ny + j) * nx + i);
       glm::vec3 a(p[0], p[1], p[2]), b(p[di], p[di + 1], p[di + 2]);
       glm::vec3 c(p[dj], p[dj + 1], p[dj + 2]), d(p[dj + di], p[dj + di + 1], p[dj + di + 2]);
       return glm::mix(glm::mix(a, b, fx), glm::mix(c, d, fx), fy);

@@ -321,6 +321,13 @@ void Renderer::FanRow(const Fan& fan, float* out, Scratch& s) const
         smp.scattering *= factor;
         smp.reflectance *= factor;
       }
+      if (vol->colour)
+      {
+        // Dependent components: the voxels' colour tints all but the specular term.
+        const glm::vec3 c = plane.Colour(p.x, p.y);
+        smp.scattering *= c;
+        smp.reflectance *= c;
+      }
       const float alpha = smp.alpha;
       const glm::vec3 V = glm::vec3(glm::normalize(glm::dvec3(-sl, -1.0, 0.0)));
       const glm::vec3 e = detail::Emission<Shade>(smp, incident, f.light, refl, gradient, V, u, t, fill, fillToLight);
