@@ -17,6 +17,7 @@ namespace slitlight
 struct Prepared
 {
   std::vector<float> density, gradient;
+  std::vector<float> colour; // dependent components: rgb a voxel and a float of padding; else empty
   int dims[3] = { 0, 0, 0 };
   double indexToWorld[16];
   double toSource[16] = { 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1, 0, 0, 0, 0, 1 }; // index -> input index

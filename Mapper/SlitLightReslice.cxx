@@ -10,6 +10,40 @@
 #include <algorithm>
 #include <cmath>
 
+namespace
+{
+/// `components` floats a voxel on a grid of dims resliced along axes
+/// (output index -> input index) onto outDims voxels: linear, outside 0.
+void ResliceField(const float* data, int components, const int dims[3], vtkMatrix4x4* axes,
+  const int outDims[3], int threads, std::vector<float>& out)
+{
+  vtkNew<vtkImageData> in;
+  in->SetDimensions(dims);
+  vtkNew<vtkFloatArray> d;
+  d->SetNumberOfComponents(components);
+  // Borrowed, not copied (save = 1: the array never frees or writes it).
+  d->SetArray(const_cast<float*>(data),
+    static_cast<vtkIdType>(dims[0]) * dims[1] * dims[2] * components, 1);
+  in->GetPointData()->SetScalars(d);
+  vtkNew<vtkImageReslice> reslice;
+  reslice->SetInputData(in);
+  reslice->SetResliceAxes(axes);
+  reslice->SetOutputSpacing(1.0, 1.0, 1.0);
+  reslice->SetOutputOrigin(0.0, 0.0, 0.0);
+  reslice->SetOutputExtent(0, outDims[0] - 1, 0, outDims[1] - 1, 0, outDims[2] - 1);
+  reslice->SetInterpolationModeToLinear();
+  reslice->SetBackgroundLevel(0.0);
+  if (threads > 0)
+  {
+    reslice->SetNumberOfThreads(threads);
+  }
+  reslice->Update();
+  vtkDataArray* result = reslice->GetOutput()->GetPointData()->GetScalars();
+  const float* op = static_cast<const float*>(result->GetVoidPointer(0));
+  out.assign(op, op + result->GetNumberOfTuples() * components);
+}
+}
+
 namespace slitlight
 {
 bool Reslice(const ImageFrame& frame, double spacing, int threads, double maxVoxels,
@@ -71,28 +105,17 @@ bool Reslice(const ImageFrame& frame, double spacing, int threads, double maxVox
   vtkMatrix4x4::Multiply4x4(worldToIn, outToWorld, axesMatrix);
   std::copy(&axesMatrix->Element[0][0], &axesMatrix->Element[0][0] + 16, dst.toSource);
 
-  vtkNew<vtkImageData> in;
-  in->SetDimensions(src.dims);
-  vtkNew<vtkFloatArray> d;
-  // Borrowed, not copied (save = 1: the array never frees or writes it).
-  d->SetArray(const_cast<float*>(src.density.data()), static_cast<vtkIdType>(src.density.size()), 1);
-  in->GetPointData()->SetScalars(d);
-  vtkNew<vtkImageReslice> reslice;
-  reslice->SetInputData(in);
-  reslice->SetResliceAxes(axesMatrix);
-  reslice->SetOutputSpacing(1.0, 1.0, 1.0);
-  reslice->SetOutputOrigin(0.0, 0.0, 0.0);
-  reslice->SetOutputExtent(0, dst.dims[0] - 1, 0, dst.dims[1] - 1, 0, dst.dims[2] - 1);
-  reslice->SetInterpolationModeToLinear();
-  reslice->SetBackgroundLevel(0.0);
-  if (threads > 0)
+  ResliceField(src.density.data(), 1, src.dims, axesMatrix, dst.dims, threads, dst.density);
+  if (src.colour.empty())
   {
-    reslice->SetNumberOfThreads(threads);
+    dst.colour.clear();
   }
-  reslice->Update();
-  vtkDataArray* out = reslice->GetOutput()->GetPointData()->GetScalars();
-  const float* op = static_cast<const float*>(out->GetVoidPointer(0));
-  dst.density.assign(op, op + out->GetNumberOfTuples());
+  else
+  {
+    // Dependent components' colour, 3 a voxel (+1 float: SliceLookup reads four).
+    ResliceField(src.colour.data(), 3, src.dims, axesMatrix, dst.dims, threads, dst.colour);
+    dst.colour.push_back(0.0f);
+  }
   dst.gradient.clear();
   ++dst.generation;
   return true;

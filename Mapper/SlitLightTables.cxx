@@ -11,7 +11,7 @@
 namespace slitlight
 {
 void BuildTables(vtkVolumeProperty* property, vtkPiecewiseFunction* scattering, double lo,
-  double hi, int tableSize, double step, bool shadows, bool shade, Tables& tab)
+  double hi, int tableSize, double step, bool shadows, bool shade, bool white, Tables& tab)
 {
   const int n = std::max(tableSize, 2);
   tab.size = n;
@@ -49,12 +49,12 @@ void BuildTables(vtkVolumeProperty* property, vtkPiecewiseFunction* scattering, 
     tab.opacity[i] = static_cast<float>(a);
     tab.extinction[i] = a < 1.0 ? static_cast<float>(-std::log1p(-a) / unit)
                                 : std::numeric_limits<float>::infinity();
-    double rgb[3];
-    if (grey)
+    double rgb[3] = { 1.0, 1.0, 1.0 }; // white: each sample's own colour tints the tables
+    if (!white && grey)
     {
       rgb[0] = rgb[1] = rgb[2] = greyTF->GetValue(s);
     }
-    else
+    else if (!white)
     {
       rgbTF->GetColor(s, rgb);
     }

@@ -17,9 +17,11 @@ namespace slitlight
  * it, as VTK: 0 when shaded (the light returns by reflection only) and the
  * unshaded opacity x colour when not. With shadows, the light a step
  * absorbs before it scatters is accounted for (Tables::litWeight).
+ * white: the colour is 1 (dependent components, whose per-voxel colour,
+ * Volume::colour, multiplies the tinted terms).
  */
 void BuildTables(vtkVolumeProperty* property, vtkPiecewiseFunction* scattering, double lo,
-  double hi, int tableSize, double step, bool shadows, bool shade, Tables& tables);
+  double hi, int tableSize, double step, bool shadows, bool shade, bool white, Tables& tables);
 }
 
 #endif

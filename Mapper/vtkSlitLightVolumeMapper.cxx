@@ -9,6 +9,7 @@
 #include "SlitLightVolumePrep.h"
 
 #include "vtkCamera.h"
+#include "vtkColorTransferFunction.h"
 #include "vtkCommand.h"
 #include "vtkDataArray.h"
 #include "vtkFloatArray.h"
@@ -111,7 +112,7 @@ struct vtkSlitLightVolumeMapper::Internals
   double windowUsed[2] = { 0.0, 0.0 };
   bool gradientsWanted = false;
   slitlight::Tables tables;
-  std::array<double, 8> tablesKey{}; // what the tables were built from
+  std::array<double, 9> tablesKey{}; // what the tables were built from
   vtkVolumeProperty* tablesProperty = nullptr;
   slitlight::FrameTables frameTables;
   unsigned long tablesGeneration = 0;  // counts the rebuilds of tables
@@ -128,6 +129,7 @@ struct vtkSlitLightVolumeMapper::Internals
   slitlight::ResampleColumns resampleColumns; // how the full-size image reads them
   std::vector<float> depth;           // the depth buffer at the computed pixels
   std::vector<float> gradientOpacity; // the gradient opacity function's table
+  std::array<double, 5> colourKey{};  // what source.colour was built from (UpdateColours)
 
 };
 
@@ -168,6 +170,80 @@ void Normalize(vtkDataArray* scalars, int component, const double window[2], int
   slitlight::ParallelFor(threads, 0, n, 65536, [&](vtkIdType b, vtkIdType e) {
     slitlight::NormalizeDensity(p, n, stride, window[0], window[1], out.data(), b, e);
   });
+}
+}
+
+namespace
+{
+/// Dependent components' colour, 3 floats a voxel and a float of padding
+/// (SliceLookup reads four): component c's value v gives
+/// clamp((v - lo[c]) * scale[c], 0, 1) for c < 3 (NaN: 0).
+template <typename T>
+void ColoursOfComponents(vtkDataArray* scalars, const double lo[3], const double scale[3], int threads,
+  std::vector<float>& out)
+{
+  const vtkIdType n = scalars->GetNumberOfTuples();
+  const T* p = static_cast<const T*>(scalars->GetVoidPointer(0));
+  const int stride = scalars->GetNumberOfComponents();
+  out.resize(3 * n + 1);
+  out[3 * n] = 0.0f;
+  slitlight::ParallelFor(threads, 0, n, 65536, [&](vtkIdType b, vtkIdType e) {
+    for (vtkIdType i = b; i < e; ++i)
+    {
+      for (int c = 0; c < 3; ++c)
+      {
+        const double v = (static_cast<double>(p[i * stride + c]) - lo[c]) * scale[c];
+        out[3 * i + c] = v > 0.0 ? static_cast<float>(std::min(v, 1.0)) : 0.0f;
+      }
+    }
+  });
+}
+
+/// Two dependent components: component 0 through the colour table of
+/// `size` rgb entries over [lo, lo + (size - 1) / scale] (nearest entry).
+template <typename T>
+void ColoursOfFunction(vtkDataArray* scalars, const std::vector<float>& table, double lo, double scale,
+  int threads, std::vector<float>& out)
+{
+  const vtkIdType n = scalars->GetNumberOfTuples();
+  const T* p = static_cast<const T*>(scalars->GetVoidPointer(0));
+  const int size = static_cast<int>(table.size() / 3);
+  out.resize(3 * n + 1);
+  out[3 * n] = 0.0f;
+  slitlight::ParallelFor(threads, 0, n, 65536, [&](vtkIdType b, vtkIdType e) {
+    for (vtkIdType i = b; i < e; ++i)
+    {
+      const double x = (static_cast<double>(p[2 * i]) - lo) * scale + 0.5;
+      const int at = x > 0.0 ? static_cast<int>(std::min(x, size - 1.0)) : 0; // (NaN: 0)
+      std::copy(&table[3 * at], &table[3 * at] + 3, &out[3 * i]);
+    }
+  });
+}
+
+/// Component 0's colour function (grey or rgb) at `size` scalars over
+/// [lo, hi], clamped to [0, 1].
+std::vector<float> ColourTable(vtkVolumeProperty* property, double lo, double hi, int size)
+{
+  std::vector<double> rgb(3 * static_cast<size_t>(size));
+  if (property->GetColorChannels(0) == 1)
+  {
+    std::vector<double> grey(size);
+    property->GetGrayTransferFunction(0)->GetTable(lo, hi, size, grey.data());
+    for (int i = 0; i < size; ++i)
+    {
+      rgb[3 * i] = rgb[3 * i + 1] = rgb[3 * i + 2] = grey[i];
+    }
+  }
+  else
+  {
+    property->GetRGBTransferFunction(0)->GetTable(lo, hi, size, rgb.data());
+  }
+  std::vector<float> table(rgb.size());
+  for (size_t i = 0; i < rgb.size(); ++i)
+  {
+    table[i] = rgb[i] > 0.0 ? static_cast<float>(std::min(rgb[i], 1.0)) : 0.0f; // (NaN: 0)
+  }
+  return table;
 }
 }
 
@@ -218,7 +294,8 @@ struct vtkSlitLightVolumeMapper::FrameState
   vtkImageData* input = nullptr;
   vtkVolumeProperty* property = nullptr;
   vtkDataArray* scalars = nullptr;
-  int component = 0;
+  int component = 0; // the rendered (dependent: the opacity's) component
+  int dependent = 0; // dependent components (2 or 4); 0: one component
   int sampleDims[3] = { 0, 0, 0 };
   bool cells = false;
   int width = 0, height = 0; // the renderer's size in pixels
@@ -269,7 +346,7 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
 bool vtkSlitLightVolumeMapper::PerImageInitialization(FrameState& f)
 {
   return this->CheckInput(f) && this->SelectBlend(f) && this->SelectWindow(f) &&
-    this->UpdateDensities(f) && this->SetUpCamera(f);
+    this->UpdateDensities(f) && this->UpdateColours(f) && this->SetUpCamera(f);
 }
 
 bool vtkSlitLightVolumeMapper::CheckInput(FrameState& f)
@@ -307,7 +384,8 @@ bool vtkSlitLightVolumeMapper::CheckInput(FrameState& f)
     return false;
   }
   f.property = f.vol->GetProperty();
-  f.scalars = this->SelectScalars(f.input, f.property, f.component, f.sampleDims, f.cells);
+  f.scalars =
+    this->SelectScalars(f.input, f.property, f.component, f.dependent, f.sampleDims, f.cells);
   if (!f.scalars)
   {
     return false;
@@ -327,6 +405,13 @@ bool vtkSlitLightVolumeMapper::CheckInput(FrameState& f)
 
 bool vtkSlitLightVolumeMapper::SelectBlend(FrameState& f)
 {
+  if (f.dependent && this->BlendMode != vtkVolumeMapper::COMPOSITE_BLEND)
+  {
+    vtkErrorMacro("Dependent components (IndependentComponents off) are rendered with the composite "
+                  "blend mode only, not blend mode "
+      << this->BlendMode << ".");
+    return false;
+  }
   switch (this->BlendMode)
   {
     case vtkVolumeMapper::COMPOSITE_BLEND:
@@ -405,6 +490,92 @@ bool vtkSlitLightVolumeMapper::UpdateDensities(FrameState& f)
   impl.windowUsed[1] = f.window[1];
   impl.reslicedFrom = 0;
   return true;
+}
+
+bool vtkSlitLightVolumeMapper::UpdateColours(FrameState& f)
+{
+  // Dependent components: each voxel's colour, kept while the scalars and
+  // (two components) the colour function stand.
+  Internals& impl = *this->Impl;
+  std::vector<float>& colour = impl.source.colour;
+  vtkObject* function = nullptr;
+  if (f.dependent == 2)
+  {
+    function = f.property->GetColorChannels(0) == 1
+      ? static_cast<vtkObject*>(f.property->GetGrayTransferFunction(0))
+      : static_cast<vtkObject*>(f.property->GetRGBTransferFunction(0));
+  }
+  const std::array<double, 5> key = { static_cast<double>(reinterpret_cast<uintptr_t>(f.scalars)),
+    static_cast<double>(impl.source.builtFrom), static_cast<double>(f.dependent),
+    static_cast<double>(reinterpret_cast<uintptr_t>(function)),
+    function ? static_cast<double>(function->GetMTime()) : 0.0 };
+  if (!f.dependent || key == impl.colourKey)
+  {
+    if (!f.dependent && !colour.empty())
+    {
+      colour.clear();
+      impl.colourKey = {};
+      impl.reslicedFrom = 0;
+    }
+    return true;
+  }
+  if (f.dependent == 4)
+  {
+    this->RGBColours(f);
+  }
+  else
+  {
+    this->FunctionColours(f);
+  }
+  impl.colourKey = key;
+  impl.reslicedFrom = 0;
+  return true;
+}
+
+void vtkSlitLightVolumeMapper::RGBColours(FrameState& f)
+{
+  // Four components: 0..2 as colour; unsigned char as value / 255 (FP:
+  // (value - min) / 256), other types over each component's finite range
+  // (FP: (value - min) / 256 for narrow integer ranges, saturating beyond).
+  double lo[3] = { 0.0, 0.0, 0.0 }, scale[3] = { 1.0 / 255.0, 1.0 / 255.0, 1.0 / 255.0 };
+  if (f.scalars->GetDataType() != VTK_UNSIGNED_CHAR)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      double range[2];
+      f.scalars->GetFiniteRange(range, c);
+      lo[c] = range[0];
+      scale[c] = range[1] > range[0] ? 1.0 / (range[1] - range[0]) : 0.0;
+    }
+  }
+  switch (f.scalars->GetDataType())
+  {
+    vtkTemplateMacro(
+      ColoursOfComponents<VTK_TT>(f.scalars, lo, scale, this->NumberOfThreads, this->Impl->source.colour));
+  }
+}
+
+void vtkSlitLightVolumeMapper::FunctionColours(FrameState& f)
+{
+  // Two components: component 0's colour function of component 0, per
+  // voxel (FP interpolates component 0 first, then looks it up). One entry
+  // per integer over a narrow integer range (exact), else 32768 as FP.
+  double range[2];
+  f.scalars->GetFiniteRange(range, 0);
+  if (!(range[0] <= range[1]))
+  {
+    range[0] = range[1] = 0.0;
+  }
+  const int type = f.scalars->GetDataType();
+  const bool integers = type != VTK_FLOAT && type != VTK_DOUBLE && range[1] - range[0] < 32768.0;
+  const int size = integers ? static_cast<int>(range[1] - range[0]) + 1 : 32768;
+  const double scale = range[1] > range[0] ? (size - 1) / (range[1] - range[0]) : 0.0;
+  const std::vector<float> table = ColourTable(f.property, range[0], range[1], size);
+  switch (type)
+  {
+    vtkTemplateMacro(ColoursOfFunction<VTK_TT>(
+      f.scalars, table, range[0], scale, this->NumberOfThreads, this->Impl->source.colour));
+  }
 }
 
 bool vtkSlitLightVolumeMapper::SetUpCamera(FrameState& f)
@@ -889,15 +1060,16 @@ void vtkSlitLightVolumeMapper::UpdateTables(FrameState& f)
   // included in its MTime), the scattering function, the window, the step,
   // the table size and shadows.
   Internals& impl = *this->Impl;
-  const std::array<double, 8> tablesKey = { static_cast<double>(f.property->GetMTime()),
+  const std::array<double, 9> tablesKey = { static_cast<double>(f.property->GetMTime()),
     this->ScatteringFunction ? static_cast<double>(this->ScatteringFunction->GetMTime()) : -1.0,
     f.window[0], f.window[1], f.step, static_cast<double>(this->LookupTableSize),
     static_cast<double>(this->Shadows != 0) + 2.0 * f.shade,
-    static_cast<double>(reinterpret_cast<uintptr_t>(this->ScatteringFunction)) };
+    static_cast<double>(reinterpret_cast<uintptr_t>(this->ScatteringFunction)),
+    static_cast<double>(f.dependent) };
   if (tablesKey != impl.tablesKey || impl.tablesProperty != f.property)
   {
     slitlight::BuildTables(f.property, this->ScatteringFunction, f.window[0], f.window[1],
-      this->LookupTableSize, f.step, this->Shadows != 0, f.shade, impl.tables);
+      this->LookupTableSize, f.step, this->Shadows != 0, f.shade, f.dependent != 0, impl.tables);
     impl.tablesKey = tablesKey;
     impl.tablesProperty = f.property;
     ++impl.tablesGeneration;
@@ -929,6 +1101,7 @@ bool vtkSlitLightVolumeMapper::SetUpVolume(FrameState& f)
   kv.density = volume->density.data();
   kv.nearest = f.property->GetInterpolationType() == VTK_NEAREST_INTERPOLATION;
   kv.gradient = f.needGradients ? volume->gradient.data() : nullptr;
+  kv.colour = volume->colour.empty() ? nullptr : volume->colour.data();
   if (this->EmptySpaceSkipping)
   {
     this->UpdateEmptySpace(*volume);
@@ -1070,7 +1243,7 @@ void vtkSlitLightVolumeMapper::ApplyFinalColorWindowLevel(FrameState& f)
 }
 
 vtkDataArray* vtkSlitLightVolumeMapper::SelectScalars(vtkImageData* input,
-  vtkVolumeProperty* property, int& component, int sampleDims[3], bool& cells)
+  vtkVolumeProperty* property, int& component, int& dependent, int sampleDims[3], bool& cells)
 {
   int cellFlag = 0;
   vtkDataArray* scalars = this->GetScalars(
@@ -1097,7 +1270,22 @@ vtkDataArray* vtkSlitLightVolumeMapper::SelectScalars(vtkImageData* input,
   }
   const int n = scalars->GetNumberOfComponents();
   component = 0;
-  if (n > 1)
+  dependent = 0;
+  if (n > 1 && !property->GetIndependentComponents())
+  {
+    // Dependent components, as vtkFixedPointVolumeRayCastMapper: the last
+    // gives the opacity (and the gradients), the others the colour.
+    if (n != 2 && n != 4)
+    {
+      vtkErrorMacro("The scalars have " << n
+                                        << " dependent components (IndependentComponents off): only 2 "
+                                           "(colour, opacity) or 4 (RGB, opacity) are supported.");
+      return nullptr;
+    }
+    component = n - 1;
+    dependent = n;
+  }
+  else if (n > 1)
   {
     // Independent components: the property selects one by giving it the
     // only non-zero weight, as VTK renders weighted components.
@@ -1110,11 +1298,11 @@ vtkDataArray* vtkSlitLightVolumeMapper::SelectScalars(vtkImageData* input,
         ++nonZero;
       }
     }
-    if (!property->GetIndependentComponents() || nonZero != 1)
+    if (nonZero != 1)
     {
       vtkErrorMacro("The scalars have " << n
-                                        << " components: turn the property's IndependentComponents on "
-                                           "and give one component weight 1 and the others 0.");
+                                        << " independent components: give one component weight 1 "
+                                           "and the others 0.");
       return nullptr;
     }
     component = chosen;

@@ -470,6 +470,10 @@ protected:
   bool SelectBlend(FrameState& f);
   bool SelectWindow(FrameState& f);
   bool UpdateDensities(FrameState& f);
+  /// Dependent components: each voxel's colour (Prepared::colour), cached.
+  bool UpdateColours(FrameState& f);
+  void RGBColours(FrameState& f);
+  void FunctionColours(FrameState& f);
   bool SetUpCamera(FrameState& f);
   void SetUpLevelOfDetail(FrameState& f);
   void SelectLight(FrameState& f);
@@ -492,10 +496,12 @@ protected:
   /// RenderImage, with running out of memory reported as an error.
   vtkImageData* RenderImageOrError(vtkRenderer* ren, vtkVolume* vol, const float* depth);
 
-  /// The scalars to render (with errors for what cannot be), the component,
-  /// the number of samples per axis and whether they are cell data.
+  /// The scalars to render (with errors for what cannot be), the component
+  /// (dependent: the opacity's, the last), the number of dependent
+  /// components (0: none), the number of samples per axis and whether they
+  /// are cell data.
   vtkDataArray* SelectScalars(vtkImageData* input, vtkVolumeProperty* property, int& component,
-    int sampleDims[3], bool& cells);
+    int& dependent, int sampleDims[3], bool& cells);
 
   /// Cropping and clipping planes for the rendered volume; sampleToPhysical
   /// maps the input's sample index to its physical coordinates, toSource
