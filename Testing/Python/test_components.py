@@ -207,3 +207,27 @@ def test_other_dependent_counts_and_projection_blends_are_refused():
     assert "composite blend mode only" in errors.messages[-1]
     s.mapper.SetBlendModeToComposite()
     assert s.mapper.RenderToImage(s.ren, s.vol) is not None
+
+
+def test_the_colour_follows_the_colour_function_and_the_property_between_renders():
+    # The colour array is cached: rebuilt when the colour function changes, dropped
+    # when the property turns independent again.
+    a = slab_alpha().astype(np.float32) / 255.0
+    p = step_property(threshold=0.5, opacity=0.3)
+    s = Scene(image_of(np.stack([np.full_like(a, 0.5), a], axis=-1)), dependent(p), 40, 32, mapper_setup=no_shadows)
+    c = p.GetRGBTransferFunction()
+    c.RemoveAllPoints()
+    c.AddRGBPoint(0.0, 1.0, 0.0, 0.0)
+    c.AddRGBPoint(1.0, 1.0, 0.0, 0.0)
+    red = s.render()
+    c.RemoveAllPoints()
+    c.AddRGBPoint(0.0, 0.0, 1.0, 0.0)
+    c.AddRGBPoint(1.0, 0.0, 1.0, 0.0)
+    green = s.render()
+    assert red[..., 0].max() > 0.2 and red[..., 1].max() == 0.0
+    np.testing.assert_array_equal(green[..., 1], red[..., 0])
+    assert green[..., 0].max() == 0.0
+    p.IndependentComponentsOn()
+    p.SetComponentWeight(0, 0.0)
+    p.SetComponentWeight(1, 1.0)
+    np.testing.assert_array_equal(s.render()[..., 1], green[..., 1])  # the slab, now in the green function
