@@ -1260,13 +1260,6 @@ private:
   /// A perspective row, projection blend modes (SlitLightProjection.h).
   void FanProject(const Fan& fan, float* out, Scratch& s) const;
 
-  /// The density at index point p (OutsideDensity outside), for tilted planes.
-  float DensityAt(const glm::dvec3& p) const
-  {
-    detail::Plane plane;
-    return this->PlaneAt(p.z, plane) ? plane.Density(p.x, p.y) : OutsideDensity;
-  }
-
   /// The slice plane at index height z (false: outside the volume).
   bool PlaneAt(double z, detail::Plane& plane) const
   {

@@ -20,6 +20,8 @@ struct Projection
   double alphaSum = 0.0; // additive: the summed opacity
   int n = 0;             // samples inside the volume (average: inside the range)
   double lo = -1e300, hi = 1e300; // average: the densities averaged
+  glm::vec3 colour{ 1.0f };        // dependent components: the chosen sample's (Choose)
+  bool coloured = false;
 
   explicit Projection(const Options& o)
     : blend(o.blend)
@@ -34,24 +36,24 @@ struct Projection
 
   /// A sample of density d (IsOutside: not counted; else taken clamped to
   /// [0, 1]); step(idx) gives the Sample of the ray's step, used by the
-  /// additive sum only.
+  /// additive sum only. True when it is the ray's first maximum (minimum) so far.
   template <typename StepFn>
-  void Add(const Tables& tab, float d, StepFn step)
+  bool Add(const Tables& tab, float d, StepFn step)
   {
     if (IsOutside(d) || !(d >= lo && d <= hi)) // (the range in scalar units: before the clamp)
     {
-      return;
+      return false;
     }
     d = std::min(std::max(d, 0.0f), 1.0f);
     ++n;
+    const double dd = d;
+    const bool chosen = blend == Blend::Maximum ? dd > acc : dd < acc; // (the first of equals)
     switch (blend)
     {
       case Blend::Maximum:
-        acc = std::max(acc, static_cast<double>(d));
-        break;
       case Blend::Minimum:
-        acc = std::min(acc, static_cast<double>(d));
-        break;
+        acc = chosen ? dd : acc;
+        return chosen;
       case Blend::Average:
         acc += d;
         break;
@@ -62,6 +64,14 @@ struct Projection
         alphaSum += smp.alpha;
       }
     }
+    return false;
+  }
+
+  /// Dependent components: the colour of the sample Add chose.
+  void Choose(const glm::vec3& c)
+  {
+    colour = c;
+    coloured = true;
   }
 
   /// The pixel (rgba); left as it is when the ray saw no sample.
@@ -84,7 +94,7 @@ struct Projection
     const float a = tab.opacity[idx];
     for (int c = 0; c < 3; ++c)
     {
-      px[c] = a * tab.color[3 * idx + c]; // unlit, as VTK's projections
+      px[c] = a * (coloured ? colour[c] : tab.color[3 * idx + c]); // unlit, as VTK's projections
     }
     px[3] = a;
   }
@@ -101,7 +111,10 @@ inline void Renderer::Project(const detail::Plane& plane, const glm::dvec3& base
     for (int k = s.colFirst[i]; k <= s.colLast[i]; ++k)
     {
       const glm::dvec3 p = this->At(base, i * view.du, view.tMin + k * view.dt);
-      ray.Add(*tab, plane.Density(p.x, p.y), step);
+      if (ray.Add(*tab, plane.Density(p.x, p.y), step) && vol->colour)
+      {
+        ray.Choose(plane.Colour(p.x, p.y));
+      }
     }
     ray.Write(*tab, out + 4 * static_cast<size_t>(i));
   }
@@ -119,10 +132,16 @@ inline void Renderer::FanProject(const Fan& fan, float* out, Scratch& s) const
     const double ds = this->FanStep(f, i);
     auto step = [&](int idx) { return detail::StepSample(*tab, idx, ds); };
     detail::Projection ray(opt);
+    detail::Plane plane;
     for (int k = s.colFirst[i]; k <= s.colLast[i]; ++k)
     {
       const double t = f.tMin + k * view.dt;
-      ray.Add(*tab, this->DensityAt(fan.At(sl * t, t)), step);
+      const glm::dvec3 p = fan.At(sl * t, t);
+      if (ray.Add(*tab, this->PlaneAt(p.z, plane) ? plane.Density(p.x, p.y) : OutsideDensity, step) &&
+        vol->colour)
+      {
+        ray.Choose(plane.Colour(p.x, p.y));
+      }
     }
     ray.Write(*tab, out + 4 * static_cast<size_t>(i));
   }

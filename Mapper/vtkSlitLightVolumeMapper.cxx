@@ -405,10 +405,11 @@ bool vtkSlitLightVolumeMapper::CheckInput(FrameState& f)
 
 bool vtkSlitLightVolumeMapper::SelectBlend(FrameState& f)
 {
-  if (f.dependent && this->BlendMode != vtkVolumeMapper::COMPOSITE_BLEND)
+  if (f.dependent && (this->BlendMode == vtkVolumeMapper::AVERAGE_INTENSITY_BLEND ||
+                       this->BlendMode == vtkVolumeMapper::ADDITIVE_BLEND))
   {
-    vtkErrorMacro("Dependent components (IndependentComponents off) are rendered with the composite "
-                  "blend mode only, not blend mode "
+    vtkErrorMacro("Dependent components (IndependentComponents off) are rendered with the composite, "
+                  "maximum and minimum intensity blend modes only, not blend mode "
       << this->BlendMode << ".");
     return false;
   }
