@@ -202,11 +202,43 @@ def test_other_dependent_counts_and_projection_blends_are_refused():
     assert "2 (colour, opacity) or 4 (RGB, opacity)" in errors.messages[-1]
     s = Scene(rgba_slab(), dependent(alpha_property()), 8, 8)
     errors = Errors(s.mapper)
-    s.mapper.SetBlendModeToMaximumIntensity()
-    assert s.mapper.RenderToImage(s.ren, s.vol) is None
-    assert "composite blend mode only" in errors.messages[-1]
+    for blend in ("AverageIntensity", "Additive"):
+        getattr(s.mapper, "SetBlendModeTo" + blend)()
+        assert s.mapper.RenderToImage(s.ren, s.vol) is None
+        assert "composite, maximum and minimum intensity blend modes only" in errors.messages[-1]
     s.mapper.SetBlendModeToComposite()
     assert s.mapper.RenderToImage(s.ren, s.vol) is not None
+
+
+@pytest.mark.parametrize("blend", ["MaximumIntensity", "MinimumIntensity"])
+def test_projections_take_the_colour_of_the_chosen_sample(blend):
+    # Alpha 130 in front (y < 7), colour RGB; 255 behind, colour reversed. Both
+    # are of opacity 0.3 (unlit, uncorrected): the maximum shows the back's colour,
+    # the minimum the front's.
+    a = np.full((12, 14, 16), 255, np.uint8)
+    a[:, :7] = 130
+    rgb = np.stack([np.full_like(a, v) for v in RGB], axis=-1)
+    rgb[:, 7:] = rgb[:, 7:, :, ::-1]
+    image = image_of(np.concatenate([rgb, a[..., None]], axis=-1))
+    img = render(image, dependent(alpha_property()), lambda m: getattr(m, "SetBlendModeTo" + blend)())
+    inside = img[..., 3] > 0
+    assert inside.sum() > 100
+    np.testing.assert_allclose(img[..., 3][inside], 0.3, atol=1e-6)
+    colour = RGB[::-1] if blend == "MaximumIntensity" else RGB
+    for c in range(3):
+        np.testing.assert_allclose(img[..., c][inside], colour[c] / 255.0 * 0.3, atol=1e-4)
+
+
+@pytest.mark.parametrize("camera", [oblique, perspective])
+def test_projections_carry_the_colour_resliced_and_in_perspective(camera):
+    def setup(m):
+        m.SetBlendModeToMaximumIntensity()
+
+    img = render(rgba_slab(), dependent(alpha_property()), setup, camera)
+    inside = img[..., 3] > 0.29
+    assert inside.sum() > 20
+    for c in range(3):
+        np.testing.assert_allclose(img[..., c][inside], RGB[c] / 255.0 * img[..., 3][inside], atol=1e-4)
 
 
 def test_the_colour_follows_the_colour_function_and_the_property_between_renders():

@@ -736,8 +736,8 @@ def test_two_dependent_components():
     check(imgs, ref="gpu", floor=4.5)
 
 
-def test_four_dependent_components_rgba():
-    # TestGPURayCastFourComponentsComposite, TestFixedPointRayCasterNearest (RGBA rows)
+def rgba_blobs():
+    """uchar RGBA: the colour runs with x, y and z, the alpha is blobs()."""
     from vtkmodules.util.numpy_support import vtk_to_numpy
 
     base = vtk_to_numpy(blobs().GetPointData().GetScalars()).reshape(36, 40, 48)
@@ -746,8 +746,33 @@ def test_four_dependent_components_rgba():
     img = vtkImageData()
     img.SetDimensions(48, 40, 36)
     img.GetPointData().SetScalars(numpy_to_vtk(np.ascontiguousarray(rgba.reshape(-1, 4)), deep=1))
+    return img
+
+
+def test_four_dependent_components_rgba():
+    # TestGPURayCastFourComponentsComposite, TestFixedPointRayCasterNearest (RGBA rows)
     p = prop(60.0, 190.0, 0.8)
     p.IndependentComponentsOff()
-    imgs = simple(img, p)
+    imgs = simple(rgba_blobs(), p)
     fp_drops_blocks(imgs)
     check(imgs, ref="gpu")  # (uchar: FP takes value / 256, we value / 255)
+
+
+@pytest.mark.parametrize("blend", ["MaximumIntensity", "MinimumIntensity"])
+def test_four_dependent_components_projection(blend):
+    # TestGPURayCastFourComponentsMIP/MinIP: the colour of the sample of the
+    # maximum (minimum) alpha. MIP: FP drops blocks again (GPU 0.84 here); MinIP
+    # against FP (12.95 / 13.10).
+    p = prop(0.0, 255.0, 1.0)
+    p.IndependentComponentsOff()
+    if blend == "MinimumIntensity":
+        o = p.GetScalarOpacity()
+        o.RemoveAllPoints()
+        o.AddPoint(0.0, 1.0)
+        o.AddPoint(255.0, 0.2)
+    imgs = simple(rgba_blobs(), p, blend=blend)
+    if blend == "MaximumIntensity":
+        fp_drops_blocks(imgs)
+        check(imgs, ref="gpu")
+    else:
+        check(imgs)
