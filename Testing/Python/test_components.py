@@ -8,7 +8,7 @@ oblique views resliced or tilted, nearest)."""
 import numpy as np
 import pytest
 from vtkmodules.util.numpy_support import numpy_to_vtk
-from vtkmodules.vtkCommonDataModel import vtkImageData
+from vtkmodules.vtkCommonDataModel import vtkImageData, vtkPiecewiseFunction
 
 from slhelpers import Scene, step_property, volume_from_array
 from test_bad_input import Errors
@@ -108,6 +108,7 @@ CASES = {
     "oblique, resliced": dict(shade=True, shadows=True, camera=oblique, reslice=True),
     "perspective": dict(shade=True, shadows=True, camera=perspective),
     "light beside": dict(shade=True, shadows=True, light=True),
+    "gradient opacity": dict(shade=True, shadows=True, go=True),
 }
 
 
@@ -126,6 +127,11 @@ def test_a_constant_colour_tints_the_opacity_components_white_image(case):
         p.SetAmbient(0.2)
         if kw.get("nearest"):
             p.SetInterpolationTypeToNearest()
+        if kw.get("go"):
+            g = vtkPiecewiseFunction()  # of the last component's gradient
+            g.AddPoint(0.0, 0.2)
+            g.AddPoint(60.0, 1.0)
+            p.SetGradientOpacity(g)
         return p
 
     images = []
