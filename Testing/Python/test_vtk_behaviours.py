@@ -176,9 +176,9 @@ def _log(name, r):
                                                   for k, v in r.items()})) + "\n")
 
 
-def check(imgs, ref="fp", other=None):
+def check(imgs, ref="fp", other=None, floor=None):
     """bench/fidelity.py's criterion against `ref` ("fp", or "gpu" where FP lacks the
-    feature: then RMS(ours - GPU) <= 3 grey levels, or the other image's distance)."""
+    feature: then RMS(ours - GPU) <= 3 grey levels (or `floor`), or the other image's distance)."""
     name = os.environ.get("PYTEST_CURRENT_TEST", "?").split(" ")[0]
     if ref == "fp":
         r = F.measure(imgs)
@@ -187,7 +187,7 @@ def check(imgs, ref="fp", other=None):
     _log(name, r)
     if r["fp_mean"] < 5 or r["pixels"] < 0.03 * SIZE * SIZE:
         raise RuntimeError(f"the reference image is (nearly) empty: {r}")
-    assert r["rms_ours"] <= max(TIE * r["rms_gpu"], F.FLOOR), r
+    assert r["rms_ours"] <= max(TIE * r["rms_gpu"], floor or F.FLOOR), r
     assert abs(r["bright_ours"] - 1.0) <= F.BRIGHTNESS_TOLERANCE, r
     return r
 
@@ -715,15 +715,29 @@ def test_independent_components_with_weights(n):
     check(simple(components(n), _component_prop(n, True)))
 
 
-@pytest.mark.xfail(strict=True, raises=AssertionError, reason="two dependent components " + NOT_YET)
+def fp_drops_blocks(imgs):
+    """FP 9.1's dependent-component path leaves out whole blocks of the volume
+    (rectangular cuts; measured 0.73x and 0.80x the GPU's brightness here, and 0.75x FP's
+    own one-component image of the same data given as both components, which the GPU and
+    we match within 0.3%): the GPU mapper is the reference. Asserted, so that a fixed FP
+    is noticed (then compare with it again)."""
+    r = F.measure({"ours": imgs["fp"], "fp": imgs["gpu"], "gpu": imgs["gpu"]})
+    _log("fp_vs_gpu", r)
+    assert r["bright_ours"] < 0.9, r
+
+
 def test_two_dependent_components():
-    # TestGPURayCastTwoComponentsDependent: colour from component 0, opacity from component 1
-    check(simple(components(2), _component_prop(2, False)))
+    # TestGPURayCastTwoComponentsDependent: colour from component 0, opacity from component 1.
+    # RMS 3.9 to the GPU: the GPU interpolates component 0, then looks up its colour; we
+    # interpolate the voxels' colours (docs/model.md). The difference lies in the one image
+    # column where component 0 drops from 1000 to 0 as component 1 rises: allowed 4.5.
+    imgs = simple(components(2), _component_prop(2, False))
+    fp_drops_blocks(imgs)
+    check(imgs, ref="gpu", floor=4.5)
 
 
-@pytest.mark.xfail(strict=True, raises=AssertionError, reason="four dependent components (RGBA) " + NOT_YET)
-def test_four_dependent_components_rgba():
-    # TestGPURayCastFourComponentsComposite, TestFixedPointRayCasterNearest (RGBA rows)
+def rgba_blobs():
+    """uchar RGBA: the colour runs with x, y and z, the alpha is blobs()."""
     from vtkmodules.util.numpy_support import vtk_to_numpy
 
     base = vtk_to_numpy(blobs().GetPointData().GetScalars()).reshape(36, 40, 48)
@@ -732,6 +746,33 @@ def test_four_dependent_components_rgba():
     img = vtkImageData()
     img.SetDimensions(48, 40, 36)
     img.GetPointData().SetScalars(numpy_to_vtk(np.ascontiguousarray(rgba.reshape(-1, 4)), deep=1))
+    return img
+
+
+def test_four_dependent_components_rgba():
+    # TestGPURayCastFourComponentsComposite, TestFixedPointRayCasterNearest (RGBA rows)
     p = prop(60.0, 190.0, 0.8)
     p.IndependentComponentsOff()
-    check(simple(img, p))
+    imgs = simple(rgba_blobs(), p)
+    fp_drops_blocks(imgs)
+    check(imgs, ref="gpu")  # (uchar: FP takes value / 256, we value / 255)
+
+
+@pytest.mark.parametrize("blend", ["MaximumIntensity", "MinimumIntensity"])
+def test_four_dependent_components_projection(blend):
+    # TestGPURayCastFourComponentsMIP/MinIP: the colour of the sample of the
+    # maximum (minimum) alpha. MIP: FP drops blocks again (GPU 0.84 here); MinIP
+    # against FP (12.95 / 13.10).
+    p = prop(0.0, 255.0, 1.0)
+    p.IndependentComponentsOff()
+    if blend == "MinimumIntensity":
+        o = p.GetScalarOpacity()
+        o.RemoveAllPoints()
+        o.AddPoint(0.0, 1.0)
+        o.AddPoint(255.0, 0.2)
+    imgs = simple(rgba_blobs(), p, blend=blend)
+    if blend == "MaximumIntensity":
+        fp_drops_blocks(imgs)
+        check(imgs, ref="gpu")
+    else:
+        check(imgs)
