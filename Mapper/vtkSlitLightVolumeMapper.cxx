@@ -994,8 +994,12 @@ void vtkSlitLightVolumeMapper::SetUpKernelLight(FrameState& f)
     kernel.light = slitlight::PlaneLight(f.frame, f.light, offPlane);
     if (offPlane && this->Shadows && !this->WarnedDirectionalOffPlane)
     {
-      vtkWarningMacro("The directional light leaves the slice planes: its shadows are cast along "
-                      "its direction projected onto them (the slit light is parallel to the view-up).");
+      vtkWarningMacro("The shadow-casting light (" << f.light->GetClassName()
+                                                   << ") is not perpendicular to the camera's view-up: "
+                                                      "it shades along its own direction but casts its "
+                                                      "shadows along its projection onto the image rows "
+                                                      "(the slit light is parallel to the view-up). For "
+                                                      "exact shadows, turn the view-up perpendicular to it.");
       this->WarnedDirectionalOffPlane = true;
     }
   }
