@@ -47,8 +47,7 @@ import sys
 import time
 
 import numpy as np
-from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
-from vtkmodules.vtkCommonDataModel import vtkImageData, vtkPiecewiseFunction
+from vtkmodules.vtkCommonDataModel import vtkPiecewiseFunction
 from vtkmodules.vtkRenderingCore import (
     vtkColorTransferFunction,
     vtkLight,
@@ -169,17 +168,7 @@ def ramp_property(lo, hi, rgb_lo=(1, 1, 1), rgb_hi=(1, 1, 1), max_opacity=1.0, s
 
 
 # ---------------------------------------------------------------- volumes
-def volume_from_array(a, spacing=(1.0, 1.0, 1.0), origin=(0.0, 0.0, 0.0)):
-    """vtkImageData from a numpy array indexed [z, y, x]."""
-    a = np.ascontiguousarray(a)
-    img = vtkImageData()
-    img.SetDimensions(a.shape[2], a.shape[1], a.shape[0])
-    img.SetSpacing(*spacing)
-    img.SetOrigin(*origin)
-    arr = numpy_to_vtk(a.ravel(), deep=1)
-    arr.SetName("density")
-    img.GetPointData().SetScalars(arr)
-    return img
+volume_from_array = scenes.volume_from_array
 
 
 def sphere(n=64):
@@ -380,13 +369,7 @@ def scene_list():
 
 # ---------------------------------------------------------------- rendering
 def window_pixels(win):
-    w2i = vtkWindowToImageFilter()
-    w2i.SetInput(win)
-    w2i.ReadFrontBufferOff()
-    w2i.Update()
-    out = w2i.GetOutput()
-    w, h, _ = out.GetDimensions()
-    return vtk_to_numpy(out.GetPointData().GetScalars()).reshape(h, w, -1)[..., :3].astype(np.uint8).copy()
+    return scenes.window_rgb(win).astype(np.uint8)
 
 
 class Harness:

@@ -206,6 +206,38 @@ def volume_actor(image, prop, scattering=None, mapper=None):
     return vol, mapper
 
 
+def volume_from_array(a, spacing=(1.0, 1.0, 1.0), origin=(0.0, 0.0, 0.0)):
+    """vtkImageData from a numpy array indexed [z, y, x] (x fastest in memory),
+    its scalars named "density"."""
+    import numpy as np
+    from vtkmodules.util.numpy_support import numpy_to_vtk
+    from vtkmodules.vtkCommonDataModel import vtkImageData
+
+    a = np.ascontiguousarray(a)
+    img = vtkImageData()
+    img.SetDimensions(a.shape[2], a.shape[1], a.shape[0])
+    img.SetSpacing(*spacing)
+    img.SetOrigin(*origin)
+    arr = numpy_to_vtk(a.ravel(), deep=1)
+    arr.SetName("density")
+    img.GetPointData().SetScalars(arr)
+    return img
+
+
+def window_rgb(win):
+    """A render window's back buffer as a (height, width, 3) numpy array, row 0 at the bottom."""
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+    from vtkmodules.vtkRenderingCore import vtkWindowToImageFilter
+
+    w2i = vtkWindowToImageFilter()
+    w2i.SetInput(win)
+    w2i.ReadFrontBufferOff()
+    w2i.Update()
+    out = w2i.GetOutput()
+    w, h, _ = out.GetDimensions()
+    return vtk_to_numpy(out.GetPointData().GetScalars()).reshape(h, w, -1)[..., :3].copy()
+
+
 def image_to_numpy(image):
     """(height, width, 4) float array of a RenderToImage result."""
     from vtkmodules.util.numpy_support import vtk_to_numpy

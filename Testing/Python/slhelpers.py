@@ -3,8 +3,7 @@ whose pixels are one world unit wide, and a one-call render."""
 import os
 
 import numpy as np
-from vtkmodules.util.numpy_support import numpy_to_vtk
-from vtkmodules.vtkCommonDataModel import vtkImageData, vtkPiecewiseFunction
+from vtkmodules.vtkCommonDataModel import vtkPiecewiseFunction
 from vtkmodules.vtkRenderingCore import vtkColorTransferFunction, vtkVolumeProperty
 
 from slitlight import scenes
@@ -27,17 +26,7 @@ def load_fidelity():
     return sys.modules[name]
 
 
-def volume_from_array(a, spacing=(1.0, 1.0, 1.0), origin=(0.0, 0.0, 0.0)):
-    """vtkImageData from a numpy array indexed [z, y, x] (x fastest in memory)."""
-    a = np.ascontiguousarray(a)
-    img = vtkImageData()
-    img.SetDimensions(a.shape[2], a.shape[1], a.shape[0])
-    img.SetSpacing(*spacing)
-    img.SetOrigin(*origin)
-    arr = numpy_to_vtk(a.ravel(), deep=1)
-    arr.SetName("density")
-    img.GetPointData().SetScalars(arr)
-    return img
+volume_from_array = scenes.volume_from_array
 
 
 def step_property(threshold=0.5, opacity=1.0, unit=1.0, shade=False, lo=0.0, hi=1.0):

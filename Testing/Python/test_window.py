@@ -5,8 +5,6 @@ import os
 
 import numpy as np
 import pytest
-from vtkmodules.util.numpy_support import vtk_to_numpy
-from vtkmodules.vtkRenderingCore import vtkWindowToImageFilter
 from vtkmodules.vtkRenderingVolume import vtkFixedPointVolumeRayCastMapper
 
 from slitlight import scenes
@@ -19,13 +17,7 @@ _keep = []
 
 
 def window_pixels(win):
-    w2i = vtkWindowToImageFilter()
-    w2i.SetInput(win)
-    w2i.ReadFrontBufferOff()
-    w2i.Update()
-    out = w2i.GetOutput()
-    w, h, _ = out.GetDimensions()
-    return vtk_to_numpy(out.GetPointData().GetScalars()).reshape(h, w, -1)[..., :3].astype(int)
+    return scenes.window_rgb(win).astype(int)
 
 
 def scene(width, height, azimuth, shade=True, mapper=None):
