@@ -946,7 +946,8 @@ void Renderer::General(const detail::Plane& plane, const CompositePlane& cp,
   const detail::Entries entries = this->MakeEntries();
   // Column i's sample k is at column(i) + (tMin + k dt) depthStep (At).
   auto column = [&](int i) { return cp.base + (i * view.du / view.du) * view.colStep; };
-  const auto goEm = this->MakeEmitter<Incident::Swept, Shading::Off, false>(); // (its OpacityFactor)
+  const detail::Emitter<Incident::Swept, H, Positional> em =
+    this->MakeEmitter<Incident::Swept, H, Positional>();
   auto depth = [&](int k) { return view.tMin + k * view.dt; };
   // (entries outside the columns' samples are neither written nor read)
   s.index.resize(static_cast<size_t>(cp.nT) * w);
@@ -966,7 +967,7 @@ void Renderer::General(const detail::Plane& plane, const CompositePlane& cp,
       const int idx = r == 0 ? entries.Of(look, c, p) : -1;
       if (idx >= 0)
       {
-        const float factor = go.table ? goEm.OpacityFactor(look.Gradient(c)) : 1.0f;
+        const float factor = em.go ? em.OpacityFactor(look.Gradient(c)) : 1.0f;
         T *= Acc(1) - factor * viewAlpha[idx];
       }
       for (; k < next; ++k)
@@ -978,8 +979,6 @@ void Renderer::General(const detail::Plane& plane, const CompositePlane& cp,
   }
   this->SweepLight(look, cp.base, cp.nT, cp.iLo, cp.iHi, s, true);
 
-  const detail::Emitter<Incident::Swept, H, Positional> em =
-    this->MakeEmitter<Incident::Swept, H, Positional>();
   std::vector<detail::ViewRay<Acc>>& rays = ViewRays<Acc>(s);
   rays.assign(static_cast<size_t>(cp.iHi - cp.iLo + 1), detail::ViewRay<Acc>());
   detail::LitBatch<Acc> batch;

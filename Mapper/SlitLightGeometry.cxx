@@ -239,6 +239,7 @@ void FillLightOf(const ImageFrame& f, vtkLight* vtkL, FillLights& fill)
   fill.specular[k] = LightColor(rgb, vtkL->GetIntensity());
   fill.toLightW[k] = ToLight(vtkL);
   fill.toLight[k] = InFrame(f, fill.toLightW[k]);
+  fill.half[k] = detail::HalfVector(fill.toLight[k], glm::vec3(0.0f, -1.0f, 0.0f));
 }
 
 Light PlaneLight(const ImageFrame& f, vtkLight* vtkL, bool& offPlane)

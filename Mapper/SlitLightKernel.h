@@ -258,6 +258,7 @@ struct FillLights
   static constexpr int Max = 16;
   int count = 0;
   glm::vec3 toLight[Max];   // unit (u, t, up) vector to the light
+  glm::vec3 half[Max];      // its half vector with the parallel view's V = (0, -1, 0)
   glm::vec3 diffuse[Max];   // intensity * diffuse colour
   glm::vec3 specular[Max];  // intensity * specular colour
   glm::dvec3 toLightW[Max]; // world vector to the light (perspective rows)

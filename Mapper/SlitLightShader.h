@@ -103,7 +103,7 @@ struct Shader
       diffuse += vec4a(std::max(ndotl, 0.0f) * fill.diffuse[k], 0.0f);
       if (H == Shading::Phong)
       {
-        const float ndoth = glm::dot(n, HalfVector(l, glm::vec3(0.0f, -1.0f, 0.0f)));
+        const float ndoth = glm::dot(n, fill.half[k]);
         specular += vec4a(BlinnWeight(ndotl, ndoth, [this](float x) { return this->Pow(x); }) * fill.specular[k], 0.0f);
       }
     }
