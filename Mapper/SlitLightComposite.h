@@ -403,10 +403,16 @@ struct SliceLookup
     perStep = PerStep(d);
     ahead = static_cast<std::ptrdiff_t>(std::lround(2.0f * d.y)) * nx + std::lround(2.0f * d.x);
   }
+  /// A component below 1e-12 of the largest is rounding noise (an
+  /// axis-aligned line of a resliced grid): 0, no exit along it. Its
+  /// reciprocal (1e16) made a line lying on a block boundary exit at once,
+  /// every time, and FirstOccupied crept along it by nudges (540 million
+  /// steps a frame for a side light at elevation 30: 13 s).
   static SLITLIGHT_INLINE glm::vec3 PerStep(const glm::vec3& d)
   {
-    return glm::vec3(d.x != 0.0f ? 1.0f / d.x : 0.0f, d.y != 0.0f ? 1.0f / d.y : 0.0f,
-      d.z != 0.0f ? 1.0f / d.z : 0.0f);
+    const float noise = 1e-12f * std::max(std::max(std::abs(d.x), std::abs(d.y)), std::abs(d.z));
+    auto per = [noise](float c) { return std::abs(c) > noise ? 1.0f / c : 0.0f; };
+    return glm::vec3(per(d.x), per(d.y), per(d.z));
   }
   glm::vec3 perStep{ 0.0f };
 
