@@ -4,6 +4,8 @@ set(classes
 set(private_headers
   SlitLightKernel.h
   SlitLightComposite.h
+  SlitLightComponents.h
+  SlitLightComponentPrep.h
   SlitLightPerspective.h
   SlitLightProjection.h
   SlitLightRays.h

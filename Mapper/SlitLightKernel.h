@@ -699,6 +699,8 @@ inline bool Open(Real transmittance, Real threshold)
 
 } // namespace detail
 
+struct Components; // several weighted independent components (SlitLightComponents.h)
+
 /**
  * Renders the image rows [rowBegin, rowEnd). Each row is one slice plane;
  * rgba gets 4 floats per pixel, row 0 at the bottom.
@@ -715,6 +717,7 @@ public:
   View view;
   Options opt;
   const FrameTables* lookup = nullptr;
+  const Components* comps = nullptr; // null: one component
 
   /// Builds (or keeps, where unchanged) the per-frame tables in `ft` once
   /// the tables, the view step and the reflection are set, and uses them.
@@ -933,7 +936,7 @@ private:
     cp.nT = nT;
     cp.iLo = iLo;
     cp.iHi = iHi;
-    this->FrontToBack(plane, cp, s);
+    comps ? this->ComponentsFrontToBack(plane, cp, s) : this->FrontToBack(plane, cp, s);
     this->WriteColumns(out, iLo, iHi, s);
   }
 
@@ -1071,6 +1074,10 @@ private:
   void CompositeShaded(const detail::Plane& plane, const CompositePlane& cp, Scratch& s) const;
   template <Sampling S, Incident I, Shading H, bool Positional, typename Acc>
   void Composite(const detail::Plane& plane, const CompositePlane& cp, Scratch& s) const;
+  /// The same for several weighted components (SlitLightComponents.h).
+  void ComponentsFrontToBack(const detail::Plane& plane, const CompositePlane& cp, Scratch& s) const;
+  template <bool Shade, Sampling S>
+  void ComponentsPlane(const detail::Plane& plane, const CompositePlane& cp, Scratch& s) const;
 
   /// A directional light travelling along the view (a headlight): each
   /// column's light ray is its view ray (to rounding: a headlight's
@@ -1291,5 +1298,6 @@ private:
 #include "SlitLightComposite.h"   // Renderer's front-to-back pass
 #include "SlitLightPerspective.h" // Renderer's perspective rows
 #include "SlitLightProjection.h"  // Renderer's blend modes other than composite
+#include "SlitLightComponents.h"  // Renderer's several weighted components
 
 #endif

@@ -1,5 +1,6 @@
 #include "vtkSlitLightVolumeMapper.h"
 
+#include "SlitLightComponentPrep.h"
 #include "SlitLightGeometry.h"
 #include "SlitLightImage.h"
 #include "SlitLightKernel.h"
@@ -130,6 +131,7 @@ struct vtkSlitLightVolumeMapper::Internals
   std::vector<float> depth;           // the depth buffer at the computed pixels
   std::vector<float> gradientOpacity; // the gradient opacity function's table
   std::array<double, 5> colourKey{};  // what source.colour was built from (UpdateColours)
+  slitlight::ComponentPrep components; // several weighted components (UpdateComponents)
 
 };
 
@@ -249,6 +251,22 @@ std::vector<float> ColourTable(vtkVolumeProperty* property, double lo, double hi
 
 namespace
 {
+/// The independent components (of the first VTK_MAX_VRCOMP of n) whose
+/// weight is above 0 (NaN or negative: 0), into out; how many.
+int WeightedComponents(vtkVolumeProperty* property, int n, int out[slitlight::Components::Max])
+{
+  int count = 0;
+  for (int c = 0; c < n && c < VTK_MAX_VRCOMP && c < slitlight::Components::Max; ++c)
+  {
+    const double weight = property->GetComponentWeight(c);
+    if (weight > 0.0 && std::isfinite(weight))
+    {
+      out[count++] = c;
+    }
+  }
+  return count;
+}
+
 /// The finest world spacing of a volume's x and y index axes.
 double InPlaneSpacing(const slitlight::Prepared& v)
 {
@@ -303,6 +321,10 @@ struct vtkSlitLightVolumeMapper::FrameState
   double window[2] = { 0.0, 0.0 };
   bool shade = false;
   int tfComponent = 0; // whose transfer functions and material the property gives
+  int weighted[slitlight::Components::Max] = { 0 }; // the weighted independent components
+  int weightedCount = 0; // several: combined (SlitLightComponents.h)
+  slitlight::Components comps; // the kernel's, with several
+  glm::dvec3 ambientLight{ 0.0 }; // the lights' ambient sum (SetUpFillLights)
   double weight = 1.0; // the component's weight
   bool needGradients = false; // shading or gradient opacity
   vtkCamera* cam = nullptr;
@@ -348,7 +370,8 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
 bool vtkSlitLightVolumeMapper::PerImageInitialization(FrameState& f)
 {
   return this->CheckInput(f) && this->SelectBlend(f) && this->SelectWindow(f) &&
-    this->UpdateDensities(f) && this->UpdateColours(f) && this->SetUpCamera(f);
+    (f.weightedCount > 1 ? this->UpdateComponents(f) : this->UpdateDensities(f)) &&
+    this->UpdateColours(f) && this->SetUpCamera(f);
 }
 
 bool vtkSlitLightVolumeMapper::CheckInput(FrameState& f)
@@ -403,7 +426,12 @@ bool vtkSlitLightVolumeMapper::CheckInput(FrameState& f)
   }
   // The property's functions and material: the selected independent
   // component's, or component 0's for dependent components (as VTK).
-  f.tfComponent = f.dependent ? 0 : f.component;
+  if (f.scalars->GetNumberOfComponents() > 1 && !f.dependent)
+  {
+    f.weightedCount = WeightedComponents(f.property, f.scalars->GetNumberOfComponents(), f.weighted);
+  }
+  // (several: component 0's Shade decides, as in FP)
+  f.tfComponent = f.dependent || f.weightedCount > 1 ? 0 : f.component;
   f.shade = f.property->GetShade(f.tfComponent) != 0;
   // An independent component's weight scales its opacity (VTK's weighted components).
   f.weight = f.scalars->GetNumberOfComponents() > 1 && !f.dependent
@@ -824,7 +852,8 @@ bool vtkSlitLightVolumeMapper::ChoosePlanes(FrameState& f)
     f.perspective || slitlight::PlaneView(f.frame, impl.source.indexToWorld, impl.source.dims, f.step, f.view);
   // An oblique view is resliced (the paper's remedy), or its tilted planes
   // are sampled in place where one front-to-back pass is exact for the light.
-  if (!this->LastRenderWasDirect && !this->ResliceObliqueViews && f.blend == slitlight::Blend::Composite)
+  if (!this->LastRenderWasDirect && !this->ResliceObliqueViews && f.blend == slitlight::Blend::Composite &&
+    f.weightedCount < 2)
   {
     bool offPlane = false;
     const slitlight::Light l =
@@ -936,12 +965,21 @@ bool vtkSlitLightVolumeMapper::PerSubVolumeInitialization(FrameState& f)
 {
   this->SetUpKernelLight(f);
   this->SetUpGradientOpacity(f);
+  if (f.weightedCount > 1)
+  {
+    f.needGradients = false; // (the components' own: SetUpComponents)
+    f.kernel.go = slitlight::GradientOpacity();
+  }
   const bool sobel = this->GradientEstimator == SOBEL;
   if (f.needGradients && (f.volume->gradient.empty() || f.volume->sobel != sobel))
   {
     slitlight::ComputeGradients(*f.volume, sobel, this->NumberOfThreads);
   }
   this->UpdateTables(f);
+  if (f.weightedCount > 1)
+  {
+    this->UpdateComponentTables(f);
+  }
   if (!this->SetUpVolume(f))
   {
     return false;
@@ -958,7 +996,7 @@ bool vtkSlitLightVolumeMapper::PerSubVolumeInitialization(FrameState& f)
   kernel.refl.specular = static_cast<float>(f.property->GetSpecular(f.tfComponent));
   kernel.refl.power = static_cast<float>(f.property->GetSpecularPower(f.tfComponent));
   kernel.PrepareFrame(this->Impl->frameTables);
-  return true;
+  return f.weightedCount < 2 || this->SetUpComponents(f);
 }
 
 int vtkSlitLightVolumeMapper::ChooseSlitLight(const std::vector<vtkLight*>& on) const
@@ -1045,6 +1083,7 @@ void vtkSlitLightVolumeMapper::SetUpFillLights(FrameState& f)
     l->GetAmbientColor(rgb);
     ambient += slitlight::LightColor(rgb, l->GetIntensity());
   }
+  f.ambientLight = ambient;
   kernel.light.ambient = f.shade ? glm::vec3(ambient * f.property->GetAmbient(f.tfComponent)) : glm::vec3(0.0f);
   slitlight::FillLights& fill = kernel.fill;
   fill.count = 0;
@@ -1125,7 +1164,9 @@ bool vtkSlitLightVolumeMapper::SetUpVolume(FrameState& f)
   {
     return false;
   }
-  if (volume != &impl.source && !impl.tables.empty[impl.tables.Index(0.0f)])
+  const bool zeroEmpty = f.weightedCount > 1 ? slitlight::EmptyAtZero(impl.components, f.weightedCount)
+                                             : impl.tables.empty[impl.tables.Index(0.0f)] != 0;
+  if (volume != &impl.source && !zeroEmpty)
   {
     // The reslice's padding would show (density 0 is not empty): only the
     // source's box is there. (Else the padding is empty anyway, for free.)
@@ -1337,27 +1378,17 @@ vtkDataArray* vtkSlitLightVolumeMapper::SelectScalars(vtkImageData* input,
   }
   else if (n > 1)
   {
-    // Independent components: the property selects one by giving it the
-    // only non-zero weight, as VTK renders weighted components.
-    int chosen = -1, nonZero = 0;
-    for (int c = 0; c < n && c < VTK_MAX_VRCOMP; ++c)
-    {
-      const double weight = property->GetComponentWeight(c);
-      if (weight > 0.0 && std::isfinite(weight)) // (a NaN or negative weight counts as 0)
-      {
-        chosen = c;
-        ++nonZero;
-      }
-    }
-    if (nonZero != 1)
+    // Independent components: those of non-zero weight are rendered, as
+    // VTK renders weighted components (one alone: its own tables).
+    int weighted[slitlight::Components::Max];
+    if (WeightedComponents(property, n, weighted) == 0)
     {
       vtkErrorMacro("The scalars have " << n
-                                        << " independent components: give one component a weight "
-                                           "above 0 and the others 0 (several weighted components are "
-                                           "not supported yet).");
+                                        << " independent components, all of weight 0 (or NaN): give "
+                                           "at least one a weight above 0.");
       return nullptr;
     }
-    component = chosen;
+    component = weighted[0];
   }
   return scalars;
 }
@@ -1610,4 +1641,205 @@ void vtkSlitLightVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "LockSampleDistanceToInputSpacing: " << this->LockSampleDistanceToInputSpacing << "\n";
   os << indent << "FinalColorWindow: " << this->FinalColorWindow << "\n";
   os << indent << "FinalColorLevel: " << this->FinalColorLevel << "\n";
+}
+
+// Several weighted independent components (SlitLightComponents.h).
+
+bool vtkSlitLightVolumeMapper::UpdateComponents(FrameState& f)
+{
+  // Each weighted component normalized over its own window (the density
+  // window, else its finite range), kept while the scalars and windows
+  // stand; then the voxels' combined opacity into source.density, which the
+  // slit light crosses, kept while the property stands too.
+  Internals& impl = *this->Impl;
+  slitlight::ComponentPrep& cp = impl.components;
+  if (f.blend != slitlight::Blend::Composite)
+  {
+    vtkErrorMacro("Several weighted independent components are rendered with the composite blend "
+                  "mode only: give one component a weight above 0 and the others 0 for blend mode "
+      << this->BlendMode << ".");
+    return false;
+  }
+  std::array<double, 15> key{};
+  key[0] = static_cast<double>(reinterpret_cast<uintptr_t>(f.scalars));
+  key[1] = static_cast<double>(std::max(f.scalars->GetMTime(), f.input->GetMTime()));
+  key[2] = f.weightedCount;
+  double windows[slitlight::ComponentPrep::Max][2];
+  for (int n = 0; n < f.weightedCount; ++n)
+  {
+    const int c = f.weighted[n];
+    if (UsesGradientOpacity(f.property, c))
+    {
+      vtkErrorMacro("Component " << c << " has a gradient opacity function: with several weighted "
+                                         "components gradient opacity is not supported yet (disable it).");
+      return false;
+    }
+    windows[n][0] = this->DensityWindow[0];
+    windows[n][1] = this->DensityWindow[1];
+    if (!(windows[n][1] > windows[n][0]))
+    {
+      f.scalars->GetFiniteRange(windows[n], c);
+      if (!(windows[n][0] <= windows[n][1]))
+      {
+        vtkErrorMacro("Component " << c << " has no finite value (its range is NaN): set a density window.");
+        return false;
+      }
+    }
+    key[3 + 3 * n] = c;
+    key[4 + 3 * n] = windows[n][0];
+    key[5 + 3 * n] = windows[n][1];
+  }
+  if (key != cp.densityKey)
+  {
+    for (int n = 0; n < f.weightedCount; ++n)
+    {
+      switch (f.scalars->GetDataType())
+      {
+        vtkTemplateMacro(Normalize<VTK_TT>(
+          f.scalars, f.weighted[n], windows[n], this->NumberOfThreads, cp.source[n].density));
+        default:
+          vtkErrorMacro("Unsupported scalar type " << f.scalars->GetDataTypeAsString() << ".");
+          return false;
+      }
+      cp.source[n].gradient.clear();
+      ++cp.source[n].generation;
+      cp.tablesKey = {};
+    }
+    cp.densityKey = key;
+    ++cp.densityGeneration;
+  }
+  this->UpdateLightDensity(f, windows);
+  return true;
+}
+
+void vtkSlitLightVolumeMapper::UpdateLightDensity(FrameState& f, const double windows[][2])
+{
+  // The voxels' combined opacity per component 0's unit distance (the
+  // light's tables read it as the opacity), in place of the one
+  // component's densities (whose caches are told).
+  Internals& impl = *this->Impl;
+  slitlight::ComponentPrep& cp = impl.components;
+  const std::array<double, 5> key = { static_cast<double>(cp.densityGeneration),
+    static_cast<double>(reinterpret_cast<uintptr_t>(f.property)), static_cast<double>(f.property->GetMTime()),
+    static_cast<double>(this->LookupTableSize), static_cast<double>(f.weightedCount) };
+  if (key == cp.lightKey && impl.source.generation == cp.lightGeneration)
+  {
+    return;
+  }
+  double unit = f.property->GetScalarOpacityUnitDistance(0);
+  unit = unit > 0.0 ? unit : 1.0;
+  slitlight::Tables tabs[slitlight::ComponentPrep::Max];
+  const float* d[slitlight::ComponentPrep::Max];
+  for (int n = 0; n < f.weightedCount; ++n)
+  {
+    const int c = f.weighted[n];
+    slitlight::BuildTables(f.property, c, f.property->GetComponentWeight(c), nullptr, windows[n][0],
+      windows[n][1], this->LookupTableSize, 1.0, false, false, false, tabs[n]);
+    d[n] = cp.source[n].density.data();
+  }
+  slitlight::Prepared& source = impl.source;
+  const vtkIdType voxels = static_cast<vtkIdType>(cp.source[0].density.size());
+  source.density.resize(voxels);
+  slitlight::ParallelFor(this->NumberOfThreads, 0, voxels, 65536, [&](vtkIdType b, vtkIdType e) {
+    slitlight::LightDensity(d, tabs, f.weightedCount, unit, b, e, source.density.data());
+  });
+  slitlight::LightTables(this->LookupTableSize, unit, cp.light);
+  source.gradient.clear();
+  ++source.generation;
+  std::copy(f.sampleDims, f.sampleDims + 3, source.dims);
+  source.builtFrom = std::max(f.scalars->GetMTime(), f.input->GetMTime());
+  impl.scalarsUsed = nullptr; // (UpdateDensities rebuilds the one component's)
+  impl.reslicedFrom = 0;
+  cp.lightKey = key;
+  cp.lightGeneration = source.generation;
+}
+
+bool vtkSlitLightVolumeMapper::SetUpComponents(FrameState& f)
+{
+  // Per frame: the components' reslices (as the volume's), gradients and
+  // tables, and the kernel's Components; the kernel's own volume and tables
+  // are the light's (LightDensity), without empty-space skipping (the
+  // combined voxels do not bound the samples between them).
+  Internals& impl = *this->Impl;
+  slitlight::ComponentPrep& cp = impl.components;
+  if (f.perspective)
+  {
+    vtkErrorMacro("Several weighted independent components are rendered with a parallel camera only "
+                  "(not yet in perspective): turn on the camera's ParallelProjection, or give one "
+                  "component a weight above 0 and the others 0.");
+    return false;
+  }
+  const bool resliced = f.volume == &impl.resliced;
+  slitlight::Prepared* vols = resliced ? cp.resliced : cp.source;
+  for (int n = 0; n < f.weightedCount; ++n)
+  {
+    const std::array<unsigned long, 2> key = { impl.resliced.generation, cp.source[n].generation };
+    if (resliced && cp.reslicedKey[n] != key)
+    {
+      std::copy(impl.source.dims, impl.source.dims + 3, cp.source[n].dims);
+      std::copy(impl.source.indexToWorld, impl.source.indexToWorld + 16, cp.source[n].indexToWorld);
+      double voxels = 0.0;
+      slitlight::Reslice(f.frame, f.minSpacing, this->NumberOfThreads, kMaxReslicedVoxels(impl.source),
+        cp.source[n], cp.resliced[n], voxels); // (the volume's own reslice fitted: this one does)
+      cp.reslicedKey[n] = key;
+    }
+    const bool sobel = this->GradientEstimator == SOBEL;
+    if (f.shade && (vols[n].gradient.empty() || vols[n].sobel != sobel))
+    {
+      std::copy(f.volume->dims, f.volume->dims + 3, vols[n].dims);
+      slitlight::ComputeGradients(vols[n], sobel, this->NumberOfThreads);
+    }
+  }
+  slitlight::Components& comps = f.comps;
+  comps.count = f.weightedCount;
+  for (int n = 0; n < f.weightedCount; ++n)
+  {
+    const int c = f.weighted[n];
+    slitlight::Component& k = comps.c[n];
+    k.vol = slitlight::Volume();
+    k.vol.density = vols[n].density.data();
+    k.vol.gradient = f.shade ? vols[n].gradient.data() : nullptr;
+    std::copy(f.kv.dims, f.kv.dims + 3, k.vol.dims);
+    k.vol.region = f.kv.region;
+    k.vol.nearest = f.kv.nearest;
+    k.tab = &cp.tables[n];
+    k.light = f.kernel.light;
+    k.light.ambient = f.shade ? glm::vec3(f.ambientLight * f.property->GetAmbient(c)) : glm::vec3(0.0f);
+    k.refl.diffuse = static_cast<float>(f.property->GetDiffuse(c));
+    k.refl.specular = static_cast<float>(f.property->GetSpecular(c));
+    k.refl.power = static_cast<float>(f.property->GetSpecularPower(c));
+  }
+  f.kv.emptyRadius = f.kv.slabRadius = f.kv.nearRadius = f.kv.runAhead = nullptr;
+  f.kernel.tab = &cp.light;
+  f.kernel.comps = &comps;
+  return true;
+}
+
+void vtkSlitLightVolumeMapper::UpdateComponentTables(FrameState& f)
+{
+  // Each component's tables from its own functions, weight and window
+  // (its opacity times its weight, as the one weighted component's).
+  slitlight::ComponentPrep& cp = this->Impl->components;
+  const std::array<double, 9> key = { static_cast<double>(f.property->GetMTime()),
+    static_cast<double>(reinterpret_cast<uintptr_t>(f.property)),
+    this->ScatteringFunction ? static_cast<double>(this->ScatteringFunction->GetMTime()) : -1.0,
+    static_cast<double>(reinterpret_cast<uintptr_t>(this->ScatteringFunction)), f.step,
+    static_cast<double>(this->LookupTableSize), static_cast<double>(this->Shadows != 0) + 2.0 * f.shade,
+    static_cast<double>(cp.densityGeneration), static_cast<double>(f.weightedCount) };
+  if (key == cp.tablesKey)
+  {
+    return;
+  }
+  for (int n = 0; n < f.weightedCount; ++n)
+  {
+    const int c = f.weighted[n];
+    double window[2] = { this->DensityWindow[0], this->DensityWindow[1] };
+    if (!(window[1] > window[0]))
+    {
+      f.scalars->GetFiniteRange(window, c);
+    }
+    slitlight::BuildTables(f.property, c, f.property->GetComponentWeight(c), this->ScatteringFunction,
+      window[0], window[1], this->LookupTableSize, f.step, this->Shadows != 0, f.shade, false, cp.tables[n]);
+  }
+  cp.tablesKey = key;
 }

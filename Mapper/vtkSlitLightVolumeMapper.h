@@ -493,6 +493,14 @@ protected:
   void ApplyFinalColorWindowLevel(FrameState& f);
   /// AverageIPScalarRange in densities (the window's linear map), sorted.
   void SetUpAverageRange(FrameState& f);
+  /// Several weighted independent components (SlitLightComponents.h): each
+  /// one's normalized densities, and the voxels' combined opacity as the
+  /// volume the slit light crosses (cached); per frame their reslices,
+  /// gradients and tables, and the kernel's Components.
+  bool UpdateComponents(FrameState& f);
+  void UpdateLightDensity(FrameState& f, const double windows[][2]);
+  bool SetUpComponents(FrameState& f);
+  void UpdateComponentTables(FrameState& f);
   ///@}
   /// RenderImage, with running out of memory reported as an error.
   vtkImageData* RenderImageOrError(vtkRenderer* ren, vtkVolume* vol, const float* depth);

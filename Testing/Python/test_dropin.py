@@ -258,7 +258,10 @@ def test_one_component_of_a_multi_component_array_is_selected_by_the_weights():
     prop.SetComponentWeight(0, 0.0)
     prop.SetComponentWeight(1, 1.0)
     np.testing.assert_array_equal(s.render(), single)
-    prop.SetComponentWeight(0, 1.0)  # two components weighted: refused
+    prop.SetComponentWeight(0, 1.0)  # both weighted: combined; component 0 (all 0) is transparent
+    np.testing.assert_allclose(s.render(), single, atol=1e-4)
+    prop.SetComponentWeight(0, 0.0)
+    prop.SetComponentWeight(1, 0.0)  # none weighted: refused
     assert s.mapper.RenderToImage(s.ren, s.vol) is None
     assert errors.messages and "components" in errors.messages[-1]
 

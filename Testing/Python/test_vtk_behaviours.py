@@ -708,11 +708,25 @@ def _component_prop(n, independent):
     return p
 
 
-@pytest.mark.xfail(strict=True, raises=AssertionError, reason="several independent components " + NOT_YET)
-@pytest.mark.parametrize("n", [2, 3])
-def test_independent_components_with_weights(n):
-    # TestGPURayCastTwo/ThreeComponentsIndependent, TestGPURayCastIndependentComponent.py
-    check(simple(components(n), _component_prop(n, True)))
+@pytest.mark.parametrize("n, shade", [(2, False), (3, False), (4, False), (2, True), (3, True)])
+def test_independent_components_with_weights(n, shade):
+    # TestGPURayCastTwo/ThreeComponentsIndependent, TestGPURayCastIndependentComponent.py,
+    # TestFixedPointRayCasterNearest's independent rows: each component through its own
+    # functions, weight and (shaded) material, combined as FP (the GPU mapper combines
+    # otherwise: RMS 17-161 to FP here, ours 6-18).
+    p = _component_prop(n, True)
+    if shade:
+        for c, (ambient, diffuse, specular, power) in enumerate(
+                [(0.1, 0.9, 0.3, 20.0), (0.3, 0.6, 0.0, 10.0), (0.2, 0.7, 0.6, 40.0)][:n]):
+            p.SetShade(c, 1)
+            p.SetAmbient(c, ambient)
+            p.SetDiffuse(c, diffuse)
+            p.SetSpecular(c, specular)
+            p.SetSpecularPower(c, power)
+    r = check(simple(components(n), p))
+    # a stated bound, as the GPU's distance is lax here (measured 6.3, 7.9, 17.6; 7.9, 11.2)
+    assert r["rms_ours"] <= {(2, False): 7.5, (3, False): 9.5, (4, False): 21.0, (2, True): 9.5,
+                             (3, True): 13.5}[(n, shade)], r
 
 
 def fp_drops_blocks(imgs):
