@@ -166,9 +166,9 @@ public:
 
   ///@{
   /**
-   * PIXEL_PLANES (the default): one slice plane per image row (every
+   * PIXEL_PLANES: one slice plane per image row (every
    * ImageSampleDistance-th row), interpolated between the volume's slices.
-   * SLICE_PLANES: the paper's one plane per slice and one image column per
+   * SLICE_PLANES (the default): the paper's one plane per slice and one image column per
    * voxel (never closer than ImageSampleDistance pixels), resampled onto the
    * pixels afterwards; much less work where a voxel covers several pixels,
    * at the cost of bilinear image interpolation. Perspective views always
@@ -244,9 +244,9 @@ public:
   ///@{
   /**
    * Oblique views (the slice planes are not the volume's): resample the
-   * volume into the camera's frame with vtkImageReslice first (on, the
-   * default: the paper's remedy, reused while the orientation stands), or
-   * sample the tilted planes in place with trilinear interpolation (off:
+   * volume into the camera's frame with vtkImageReslice first (on: the
+   * paper's remedy, reused while the orientation stands), or sample the
+   * tilted planes in place with trilinear interpolation (off, the default:
    * no resampling per new orientation). Off applies to composite rendering
    * with shadows off or a directional light within 45 degrees of the view
    * (one front-to-back pass); other lights and blend modes are resliced.
@@ -275,6 +275,7 @@ public:
    * REFERENCE is the converged reference the presets are measured against
    * (it also turns AutoAdjustSampleDistances off, so that interaction never
    * coarsens it). Interpolation stays the volume property's.
+   * A new mapper's settings are BALANCED's (the measured good trade).
    */
   void SetPreset(int preset);
   void SetPresetToFast() { this->SetPreset(PRESET_FAST); }
@@ -416,13 +417,13 @@ protected:
   double TerminationThreshold = 0.002;
   int LookupTableSize = 4096;
   double SamplesPerVoxel = 1.0;
-  int PlaneSampling = PIXEL_PLANES;
+  int PlaneSampling = SLICE_PLANES;
   int GradientEstimator = CENTRAL_DIFFERENCES;
   double LightRaySpacing = 1.0;
   vtkTypeBool DoubleAccumulation = 1;
   vtkTypeBool DoublePrecision = 0;
   vtkTypeBool EmptySpaceSkipping = 1;
-  vtkTypeBool ResliceObliqueViews = 1;
+  vtkTypeBool ResliceObliqueViews = 0;
   double DensityWindow[2] = { 0.0, 0.0 };
   vtkPiecewiseFunction* ScatteringFunction = nullptr;
   int NumberOfThreads = 0;

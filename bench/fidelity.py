@@ -382,7 +382,8 @@ class Harness:
 
     _windows = {}
 
-    def __init__(self, size):
+    def __init__(self, size, planes="default"):
+        self.planes = planes  # "pixels": PlaneSampling PIXEL_PLANES (VTK's one ray per pixel)
         if size not in Harness._windows:
             ren, win = scenes.make_renderer(size, size)
             win.SetMultiSamples(0)
@@ -399,6 +400,8 @@ class Harness:
 
             ours = vtkSlitLightVolumeMapper()
             ours.SetShadows(0)
+            if self.planes == "pixels":
+                ours.SetPlaneSamplingToPixels()
             sd = min(image.GetSpacing())  # ours' default (SampleDistance 0, SamplesPerVoxel 1)
             fp = vtkFixedPointVolumeRayCastMapper()
             fp.SetAutoAdjustSampleDistances(0)
@@ -553,6 +556,8 @@ def main(argv=None):
     ap.add_argument("--data-dir", default=scenes.DATA_DIR)
     ap.add_argument("--output", default="", help="also write the Markdown table here")
     ap.add_argument("--fast", action="store_true", help="only the small scenes the tests use")
+    ap.add_argument("--planes", choices=("default", "pixels"), default="default",
+                    help="ours at its default plane sampling (slice planes) or at pixel planes")
     ap.add_argument("--list", action="store_true", help="list the scenes and exit")
     args = ap.parse_args(argv)
     if args.list:
@@ -563,7 +568,7 @@ def main(argv=None):
         print("fidelity: needs an X display (run under xvfb-run)", file=sys.stderr)
         return 2
     t0 = time.time()
-    h = Harness(args.size)
+    h = Harness(args.size, args.planes)
     o = check_orientation(h)
     print(f"orientation check (asymmetric volume, azimuth 35, elevation 25): RMS ours-FP / GPU-FP as is "
           f"{o['as is'][0]:.1f} / {o['as is'][1]:.1f}, rows flipped {o['flip rows'][0]:.1f} / {o['flip rows'][1]:.1f}, "

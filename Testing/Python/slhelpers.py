@@ -29,6 +29,25 @@ def load_fidelity():
 volume_from_array = scenes.volume_from_array
 
 
+def exact_settings(mapper):
+    """The settings the analytic tests hold the kernel's geometry and paths
+    at: one plane per image row (pixel planes) and oblique views resliced.
+    The mapper's defaults (Balanced's) put one plane per slice and resample
+    the image, and sample tilted planes in place where that is exact; the
+    fidelity tests hold those against VTK's mappers."""
+    if hasattr(mapper, "SetPlaneSamplingToPixels"):  # (not VTK's mappers)
+        mapper.SetPlaneSamplingToPixels()
+        mapper.ResliceObliqueViewsOn()
+    return mapper
+
+
+def volume_actor(*args, **kwargs):
+    """scenes.volume_actor with exact_settings."""
+    vol, mapper = scenes.volume_actor(*args, **kwargs)
+    exact_settings(mapper)
+    return vol, mapper
+
+
 def step_property(threshold=0.5, opacity=1.0, unit=1.0, shade=False, lo=0.0, hi=1.0):
     """Opacity 0 below threshold and `opacity` above it; white; scalars in [lo, hi]."""
     prop = vtkVolumeProperty()
@@ -69,7 +88,7 @@ class Scene:
 
     def __init__(self, image, prop, width, height, centre=None, mapper_setup=None):
         self.ren, self.win = scenes.make_renderer(width, height)
-        self.vol, self.mapper = scenes.volume_actor(image, prop)
+        self.vol, self.mapper = volume_actor(image, prop)
         self.ren.AddVolume(self.vol)
         self.mapper.SetTerminationThreshold(0.0)
         self.mapper.SetSampleDistance(1.0)

@@ -10,6 +10,7 @@ from vtkmodules.vtkFiltersSources import vtkSphereSource
 
 from slhelpers import step_property, volume_from_array
 
+import slhelpers
 from slitlight import scenes, vtkSlitLightVolumeMapper
 
 
@@ -31,7 +32,7 @@ class Errors:
 
 def make_scene(image=None, size=(32, 32)):
     ren, win = scenes.make_renderer(*size)
-    mapper = vtkSlitLightVolumeMapper()
+    mapper = slhelpers.exact_settings(vtkSlitLightVolumeMapper())
     if image is not None:
         mapper.SetInputData(image)
     from vtkmodules.vtkRenderingCore import vtkVolume

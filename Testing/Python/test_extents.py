@@ -13,6 +13,7 @@ from vtkmodules.vtkCommonDataModel import vtkImageData, vtkPlane, vtkUniformGrid
 from vtkmodules.vtkCommonMath import vtkMatrix4x4
 from vtkmodules.vtkRenderingVolume import vtkFixedPointVolumeRayCastMapper
 
+import slhelpers
 from slitlight import scenes
 from test_window import _keep, inside_both, window_pixels
 
@@ -95,7 +96,7 @@ def render_pair(ours_image, fixed_image=None, setup=None, matrix=None, view=None
         algorithm = not isinstance(image_, vtkImageData)
         if algorithm:
             image_.Update()
-        vol, m = scenes.volume_actor(image_.GetOutput() if algorithm else image_, blob_property(*lohi), mapper=mapper)
+        vol, m = slhelpers.volume_actor(image_.GetOutput() if algorithm else image_, blob_property(*lohi), mapper=mapper)
         if algorithm:
             m.SetInputConnection(image_.GetOutputPort())
         ren.AddVolume(vol)

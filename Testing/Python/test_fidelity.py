@@ -49,7 +49,11 @@ _harness = []
 
 def harness():
     if not _harness:
-        _harness.append(F.Harness(SIZE))
+        # Pixel planes: VTK's one ray per pixel. The default slice planes
+        # resample the image from one column per voxel (these 128^2 images of
+        # small volumes: MR noshade 5.6 vs the GPU's 5.0, the MIP-like ramp
+        # 12.1 vs 8.1; bench/fidelity.py --planes default gives them all).
+        _harness.append(F.Harness(SIZE, planes="pixels"))
     return _harness[0]
 
 

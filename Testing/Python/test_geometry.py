@@ -7,6 +7,7 @@ from vtkmodules.vtkCommonCore import vtkCommand
 
 from slhelpers import step_property, volume_from_array
 
+import slhelpers
 from slitlight import scenes
 
 
@@ -20,7 +21,7 @@ def ball(n, spacing, centre, radius, edge=1.0):
 
 def render(image, prop, width, height, azimuth=0.0, elevation=0.0, focal=None, scale=None, light=None, setup=None):
     ren, win = scenes.make_renderer(width, height)
-    vol, m = scenes.volume_actor(image, prop)
+    vol, m = slhelpers.volume_actor(image, prop)
     if setup:
         setup(vol, m)
     ren.AddVolume(vol)

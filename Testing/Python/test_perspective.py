@@ -10,6 +10,7 @@ from vtkmodules.vtkCommonCore import vtkCommand
 from slhelpers import step_property, volume_from_array
 from test_geometry import ball
 
+import slhelpers
 from slitlight import scenes
 
 _keep = []
@@ -23,7 +24,7 @@ def voxel_scene(width=96, height=80):
     prop.GetScalarOpacity().AddPoint(0.0, 0.0)
     prop.GetScalarOpacity().AddPoint(1.0, 0.3)
     ren, win = scenes.make_renderer(width, height)
-    vol, m = scenes.volume_actor(volume_from_array(a), prop)
+    vol, m = slhelpers.volume_actor(volume_from_array(a), prop)
     ren.AddVolume(vol)
     _keep.append((ren, win, vol, m))
     return ren, vol, m
@@ -89,7 +90,7 @@ def test_perspective_differs_from_parallel_as_the_camera_predicts():
     # perspective, so the silhouette is the near face's projection.
     a = np.ones((21, 21, 21), np.float32)
     ren, win = scenes.make_renderer(80, 80)
-    vol, m = scenes.volume_actor(volume_from_array(a), step_property(threshold=0.5, opacity=0.05))
+    vol, m = slhelpers.volume_actor(volume_from_array(a), step_property(threshold=0.5, opacity=0.05))
     m.SetSampleDistance(0.05)  # fine enough to catch rays that only graze an edge
     ren.AddVolume(vol)
     _keep.append((ren, win, vol, m))
@@ -118,7 +119,7 @@ def test_a_side_light_casts_its_shadow_where_the_geometry_puts_it_in_perspective
     a[:, 30:33, 20:29] = 1.0
     a[:, 40:42, :] = 1.0
     ren, win = scenes.make_renderer(96, 16)
-    vol, m = scenes.volume_actor(volume_from_array(a), step_property(threshold=0.5, opacity=1.0))
+    vol, m = slhelpers.volume_actor(volume_from_array(a), step_property(threshold=0.5, opacity=1.0))
     m.SetSampleDistance(0.5)
     ren.AddVolume(vol)
     _keep.append((ren, win, vol, m))
@@ -172,7 +173,7 @@ def test_volume_ball_and_sphere_actor_silhouettes_agree_within_a_pixel(
     vol_img = volume_from_array(ball((41, 41, 41), (1, 1, 1), centre, radius, edge=2.0))
     ren, win = scenes.make_renderer(120, 100)
     win.SetMultiSamples(0)
-    vol, m = scenes.volume_actor(vol_img, step_property(threshold=0.5, opacity=1.0))
+    vol, m = slhelpers.volume_actor(vol_img, step_property(threshold=0.5, opacity=1.0))
     m.SetSampleDistance(0.25)
     m.SetTerminationThreshold(0.0)
     getattr(m, f"SetBlendModeTo{blend}")()
@@ -226,7 +227,7 @@ def slab_scene(prop, blend, width=64, height=48):
     50-degree view angle: every pixel's ray crosses both faces y = 0 and y = 10."""
     z, y, x = np.meshgrid(np.arange(61.0), np.arange(11.0), np.arange(61.0), indexing="ij")
     ren, win = scenes.make_renderer(width, height)
-    vol, m = scenes.volume_actor(volume_from_array((0.2 + 0.3 * x / 60 + 0.3 * z / 60).astype(np.float32)), prop)
+    vol, m = slhelpers.volume_actor(volume_from_array((0.2 + 0.3 * x / 60 + 0.3 * z / 60).astype(np.float32)), prop)
     m.SetDensityWindow(0.0, 1.0)
     m.SetSampleDistance(0.05)
     m.SetTerminationThreshold(0.0)

@@ -17,6 +17,7 @@ from slhelpers import flat_plate, step_property, volume_from_array
 from test_dropin import linear_property  # opacity and colour linear in the density: a voxel is a smooth blob
 from test_window import window_pixels
 
+import slhelpers
 from slitlight import scenes
 
 needs_display = pytest.mark.skipif(not os.environ.get("DISPLAY"), reason="needs an X display (run under xvfb-run)")
@@ -44,7 +45,7 @@ def ball_image(n=33, centre=(16.0, 16.0, 16.0), radius=10.0):
 
 def make_scene(image, prop, width, height, scale=14.0):
     ren, win = scenes.make_renderer(width, height)
-    vol, m = scenes.volume_actor(image, prop)
+    vol, m = slhelpers.volume_actor(image, prop)
     ren.AddVolume(vol)
     cam = scenes.look_at_volume(ren, image)
     cam.SetParallelScale(scale)
@@ -616,7 +617,7 @@ def test_pans_and_zooms_reuse_the_resliced_volume():
     image = scenes.phantom((128, 128, 113), (2.0, 2.0, 2.0))
     prop, _ = scenes.paper_property(scenes.PHANTOM_SOFT_TISSUE, shade=False)
     ren, win = scenes.make_renderer(32, 32)
-    vol, m = scenes.volume_actor(image, prop)
+    vol, m = slhelpers.volume_actor(image, prop)
     ren.AddVolume(vol)
     m.SetNumberOfThreads(1)
     _keep.append((ren, win, vol, m))

@@ -77,6 +77,10 @@ def new_mapper(kind, sample_distance):
     if kind == "ours":
         m = scenes.vtkSlitLightVolumeMapper()
         m.SetShadows(0)
+        # VTK's image per pixel: the default slice planes resample it (one
+        # column per voxel), farther from FP than the GPU is on these small
+        # volumes seen large (up to 5.5 vs 4.1 RMS).
+        m.SetPlaneSamplingToPixels()
     elif kind == "fp":
         from vtkmodules.vtkRenderingVolume import vtkFixedPointVolumeRayCastMapper
 
@@ -369,8 +373,7 @@ SCALE = ("vtkVolume scale: our opacity is per world unit, FP's and the GPU's per
     ("origin-position", False), ("mirror", False), ("rotate", True), ("user-matrix", True),
     pytest.param("rotate", False, marks=pytest.mark.xfail(
         strict=True, raises=AssertionError, reason=RESLICED.format(7.9, 7.4, "8.9 vs 7.1"))),
-    pytest.param("user-matrix", False, marks=pytest.mark.xfail(
-        strict=True, raises=AssertionError, reason=RESLICED.format(8.4, 7.7, "9.3 vs 7.3"))),
+    ("user-matrix", False),  # (resliced before ResliceObliqueViews became off: RMS 8.4 vs the GPU's 7.7)
     pytest.param("scale", False, marks=pytest.mark.xfail(strict=True, raises=AssertionError, reason=SCALE))])
 def test_volume_matrix(how, shade):
     # TestGPURayCastVolumeRotation, TestGPURayCastOrientedVolume, TestGPURayCastVolumeScale,
@@ -494,8 +497,7 @@ FILLED_RESLICED = ("data filling its box, seen out of the slice planes (resliced
                    "as staircases (RMS 6.5 vs the GPU's 5.4; 1347 pixels off FP by > 30 levels, the GPU's 808)")
 
 
-@pytest.mark.parametrize("elevation", [0.0, pytest.param(20.0, marks=pytest.mark.xfail(
-    strict=True, raises=AssertionError, reason=FILLED_RESLICED))])
+@pytest.mark.parametrize("elevation", [0.0, 20.0])  # 20: tilted planes in place (resliced: FILLED_RESLICED)
 def test_data_filling_its_bounds(elevation):
     # TestGPUVolumeRayCastMapper, TestGPURayCastClipping, TestGPURayCastVolumeUpdate (vtkRTAnalyticSource)
     image = filled()

@@ -7,6 +7,7 @@ import numpy as np
 import pytest
 from vtkmodules.vtkRenderingVolume import vtkFixedPointVolumeRayCastMapper
 
+import slhelpers
 from slitlight import scenes
 
 pytestmark = pytest.mark.skipif(not os.environ.get("DISPLAY"), reason="needs an X display (run under xvfb-run)")
@@ -24,7 +25,7 @@ def scene(width, height, azimuth, shade=True, mapper=None):
     image = scenes.phantom((64, 64, 56), (4.0, 4.0, 4.0))
     prop, fs = scenes.paper_property(scenes.PHANTOM_SOFT_TISSUE, scattering=None, shade=shade, opacity_unit=4.0)
     ren, win = scenes.make_renderer(width, height)
-    vol, m = scenes.volume_actor(image, prop, fs, mapper=mapper)
+    vol, m = slhelpers.volume_actor(image, prop, fs, mapper=mapper)
     ren.AddVolume(vol)
     scenes.look_at_volume(ren, image, azimuth=azimuth)
     _keep.append((ren, win, vol, m))

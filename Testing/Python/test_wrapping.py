@@ -53,13 +53,32 @@ def test_defaults(mapper):
     assert mapper.GetNumberOfThreads() == 0
     assert mapper.GetLastRenderTime() == 0.0
     assert mapper.GetSamplesPerVoxel() == 1.0
-    assert mapper.GetPlaneSampling() == mapper.PIXEL_PLANES
+    assert mapper.GetPlaneSampling() == mapper.SLICE_PLANES
+    assert mapper.GetResliceObliqueViews() == 0
     assert mapper.GetGradientEstimator() == mapper.CENTRAL_DIFFERENCES
     assert mapper.GetLightRaySpacing() == 1.0
     assert mapper.GetDoublePrecision() == 0
     assert mapper.GetDoubleAccumulation() == 1
     assert mapper.GetEmptySpaceSkipping() == 1
     assert mapper.GetAutoAdjustSampleDistances() == 1
+
+
+PRESET_SETTINGS = ("SampleDistance", "SamplesPerVoxel", "PlaneSampling", "ImageSampleDistance",
+                   "MinimumImageSampleDistance", "TerminationThreshold", "LookupTableSize", "LightRaySpacing",
+                   "GradientEstimator", "DoublePrecision", "ResliceObliqueViews", "AutoAdjustSampleDistances")
+
+
+def test_defaults_are_the_balanced_preset(mapper):
+    # What a user gets without a call is the measured good trade (issue 13).
+    from slitlight import vtkSlitLightVolumeMapper
+
+    balanced = vtkSlitLightVolumeMapper()
+    balanced.SetPreset(balanced.PRESET_BALANCED)
+    for name in PRESET_SETTINGS:
+        assert getattr(mapper, "Get" + name)() == getattr(balanced, "Get" + name)(), name
+    other = vtkSlitLightVolumeMapper()
+    other.SetPreset(other.PRESET_ACCURATE)
+    assert any(getattr(other, "Get" + n)() != getattr(mapper, "Get" + n)() for n in PRESET_SETTINGS)
 
 
 @pytest.mark.parametrize("name, value", [
@@ -69,7 +88,8 @@ def test_defaults(mapper):
     ("LookupTableSize", 256),
     ("NumberOfThreads", 3),
     ("SamplesPerVoxel", 2.5),
-    ("PlaneSampling", 1),
+    ("PlaneSampling", 0),
+    ("ResliceObliqueViews", 1),
     ("GradientEstimator", 1),
     ("LightRaySpacing", 0.5),
     ("DoublePrecision", 1),
