@@ -66,10 +66,11 @@ struct SliceLookup
   int nz = 1, kCur = -1;
   float zMax = 0.0f;
   const float *d0 = nullptr, *d1 = nullptr; // the plane's two slices (the same for OnSlice)
-  const float *g0 = nullptr, *g1 = nullptr; // their gradients (3 per voxel), or null
+  const float *g0 = nullptr, *g1 = nullptr; // their gradients (3 per voxel), or null: from the densities
+  int gk0 = 0, gk1 = 0;                     // the gradient's two slices (nearest densities: not d0's)
   const float *c0 = nullptr, *c1 = nullptr; // their colours (Volume::colour), or null
   float f = 0.0f;                           // weight of d1
-  int nx = 1;
+  int nx = 1, ny = 1;
   int di = 0, dj = 0;                       // offsets to the next voxel in x and y (0 for one voxel)
   float xMax = 0.0f, yMax = 0.0f;
   int iLast = 0, jLast = 0; // the last cells' first voxels
@@ -89,6 +90,7 @@ struct SliceLookup
     zMax = static_cast<float>(nz - 1);
     kCur = -1;
     nx = v.dims[0];
+    ny = v.dims[1];
     di = v.dims[0] > 1 ? 1 : 0;
     dj = v.dims[1] > 1 ? v.dims[0] : 0;
     xMax = static_cast<float>(v.dims[0] - 1);
@@ -136,6 +138,8 @@ struct SliceLookup
     }
     g0 = v.gradient ? v.gradient + 3 * plane.k0 * slice : nullptr;
     g1 = v.gradient ? v.gradient + 3 * plane.k1 * slice : nullptr;
+    gk0 = plane.k0;
+    gk1 = plane.k1;
     c0 = v.colour ? v.colour + 3 * k0 * slice : nullptr; // (the density's slices: nearest too)
     c1 = v.colour ? v.colour + 3 * k1 * slice : nullptr;
   }
@@ -154,6 +158,8 @@ struct SliceLookup
       d1 = vol->density + k1 * slice;
       g0 = vol->gradient ? vol->gradient + 3 * k * slice : nullptr;
       g1 = vol->gradient ? vol->gradient + 3 * k1 * slice : nullptr;
+      gk0 = k;
+      gk1 = k1;
       c0 = vol->colour ? vol->colour + 3 * k * slice : nullptr;
       c1 = vol->colour ? vol->colour + 3 * k1 * slice : nullptr;
       if (vol->emptyRadius)
@@ -467,8 +473,30 @@ struct SliceLookup
   /// plane's two slices, also for nearest-neighbour densities).
   SLITLIGHT_INLINE vec4a Gradient(const Cell& c) const
   {
+    if (!g0)
+    {
+      const vec4a a = this->Differences(gk0, c);
+      return S == Sampling::OnSlice ? a : Lerp4(a, this->Differences(gk1, c), f);
+    }
     const vec4a a = this->Bilinear3(g0, c);
     return S == Sampling::OnSlice ? a : Lerp4(a, this->Bilinear3(g1, c), f);
+  }
+
+  /// Slice k's gradient at c from the densities: the cell's corners'
+  /// VoxelDifferences, interpolated as Bilinear3 interpolates stored ones
+  /// (the same floats, without a gradient volume).
+  SLITLIGHT_INLINE vec4a Differences(int k, const Cell& c) const
+  {
+    const float* s = vol->density + k * slice;
+    const Neighbours nb = NeighbourSlices(vol->density, static_cast<std::ptrdiff_t>(slice), k, nz);
+    const int i1 = c.i + di, j1 = c.j + (dj ? 1 : 0);
+    float v[4][3];
+    VoxelDifferences(s, nb.below, nb.above, nb.h, nx, ny, c.i, c.j, v[0]);
+    VoxelDifferences(s, nb.below, nb.above, nb.h, nx, ny, i1, c.j, v[1]);
+    VoxelDifferences(s, nb.below, nb.above, nb.h, nx, ny, c.i, j1, v[2]);
+    VoxelDifferences(s, nb.below, nb.above, nb.h, nx, ny, i1, j1, v[3]);
+    auto corner = [&v](int n) { return vec4a(v[n][0], v[n][1], v[n][2], 0.0f); };
+    return Lerp4(Lerp4(corner(0), corner(1), c.fx), Lerp4(corner(2), corner(3), c.fx), c.fy);
   }
 
   /// The interpolated colour of dependent components (c0 set): as the

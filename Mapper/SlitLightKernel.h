@@ -530,8 +530,12 @@ struct Plane
     return Lerp(bilinear(k0), bilinear(k1), f);
   }
 
-  /// Trilinear gradient in index units (central differences were precomputed).
-  glm::vec3 Gradient(double x, double y) const { return this->Trilinear3(vol->gradient, x, y); }
+  /// Trilinear gradient in index units: of the stored gradients (Sobel),
+  /// else of the voxels' central differences computed here (the same floats).
+  glm::vec3 Gradient(double x, double y) const
+  {
+    return vol->gradient ? this->Trilinear3(vol->gradient, x, y) : this->TrilinearDifferences(x, y);
+  }
 
   /// The voxels' colour (Volume::colour) at in-plane index (x, y): trilinear,
   /// or the nearest voxel's.
@@ -562,6 +566,28 @@ private:
       glm::vec3 a(p[0], p[1], p[2]), b(p[di], p[di + 1], p[di + 2]);
       glm::vec3 c(p[dj], p[dj + 1], p[dj + 2]), d(p[dj + di], p[dj + di + 1], p[dj + di + 2]);
       return glm::mix(glm::mix(a, b, fx), glm::mix(c, d, fx), fy);
+    };
+    return glm::mix(bilinear(k0), bilinear(k1), f);
+  }
+
+  /// Trilinear3 of the central differences (VoxelDifferences), computed here.
+  glm::vec3 TrilinearDifferences(double x, double y) const
+  {
+    const int nx = vol->dims[0], ny = vol->dims[1];
+    int i = std::min(static_cast<int>(x), std::max(nx - 2, 0));
+    int j = std::min(static_cast<int>(y), std::max(ny - 2, 0));
+    const float fx = static_cast<float>(x - i), fy = static_cast<float>(y - j);
+    const int i1 = nx > 1 ? i + 1 : i, j1 = ny > 1 ? j + 1 : j;
+    const std::ptrdiff_t slice = static_cast<std::ptrdiff_t>(nx) * ny;
+    auto bilinear = [&](int k) {
+      const float* s = vol->density + k * slice;
+      const Neighbours nb = NeighbourSlices(vol->density, slice, k, vol->dims[2]);
+      auto at = [&](int ii, int jj) {
+        float g[3];
+        VoxelDifferences(s, nb.below, nb.above, nb.h, nx, ny, ii, jj, g);
+        return glm::vec3(g[0], g[1], g[2]);
+      };
+      return glm::mix(glm::mix(at(i, j), at(i1, j), fx), glm::mix(at(i, j1), at(i1, j1), fx), fy);
     };
     return glm::mix(bilinear(k0), bilinear(k1), f);
   }

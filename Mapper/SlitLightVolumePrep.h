@@ -46,30 +46,52 @@ void NormalizeDensity(const T* scalars, std::ptrdiff_t count, int stride, double
   }
 }
 
-/// Central differences of the normalized density in index units, slices
-/// [kBegin, kEnd); one-sided at the borders, zero along an axis of one voxel.
+/// Voxel (i, j, k)'s central differences of the normalized density in
+/// index units: one-sided at the borders, zero along an axis of one voxel.
+/// The kernel computes them on the fly from the densities (no gradient
+/// volume: 12 bytes a voxel); CentralDifferences stores the same floats.
+/// s: the voxel's slice, sm / sp: the slices below and above (s itself at
+/// the first and last), hz: their distance in slices (0: one slice).
+inline void VoxelDifferences(const float* s, const float* sm, const float* sp, float hz,
+  std::ptrdiff_t nx, std::ptrdiff_t ny, std::ptrdiff_t i, std::ptrdiff_t j, float g[3])
+{
+  const std::ptrdiff_t at = i + nx * j;
+  const std::ptrdiff_t xlo = i > 0 ? -1 : 0, xhi = i < nx - 1 ? 1 : 0;
+  const std::ptrdiff_t ylo = j > 0 ? -nx : 0, yhi = j < ny - 1 ? nx : 0;
+  const float hx = static_cast<float>(xhi - xlo), hy = static_cast<float>((yhi - ylo) / nx);
+  g[0] = hx > 0.0f ? (s[at + xhi] - s[at + xlo]) / hx : 0.0f;
+  g[1] = hy > 0.0f ? (s[at + yhi] - s[at + ylo]) / hy : 0.0f;
+  g[2] = hz > 0.0f ? (sp[at] - sm[at]) / hz : 0.0f;
+}
+
+/// The slices below and above slice k of d (the slice itself at the first
+/// and last) and their distance in slices, for VoxelDifferences.
+struct Neighbours
+{
+  const float *below, *above;
+  float h;
+};
+inline Neighbours NeighbourSlices(const float* d, std::ptrdiff_t slice, int k, int nz)
+{
+  const float* s = d + k * slice;
+  const bool lo = k > 0, hi = k < nz - 1;
+  return { lo ? s - slice : s, hi ? s + slice : s, static_cast<float>((lo ? 1 : 0) + (hi ? 1 : 0)) };
+}
+
+/// Central differences (VoxelDifferences) of slices [kBegin, kEnd), 3 floats a voxel.
 inline void CentralDifferences(
   const float* d, const int dims[3], float* grad, int kBegin, int kEnd)
 {
-  const std::ptrdiff_t nx = dims[0], ny = dims[1], nz = dims[2];
-  const std::ptrdiff_t stride[3] = { 1, nx, nx * ny };
-  for (std::ptrdiff_t k = kBegin; k < kEnd; ++k)
+  const std::ptrdiff_t nx = dims[0], ny = dims[1], slice = nx * ny;
+  for (int k = kBegin; k < kEnd; ++k)
   {
+    const float* s = d + k * slice;
+    const Neighbours nb = NeighbourSlices(d, slice, k, dims[2]);
     for (std::ptrdiff_t j = 0; j < ny; ++j)
     {
       for (std::ptrdiff_t i = 0; i < nx; ++i)
       {
-        const std::ptrdiff_t at = i + nx * (j + ny * k);
-        const std::ptrdiff_t idx[3] = { i, j, k };
-        const std::ptrdiff_t n[3] = { nx, ny, nz };
-        for (int a = 0; a < 3; ++a)
-        {
-          const std::ptrdiff_t lo = idx[a] > 0 ? -1 : 0;
-          const std::ptrdiff_t hi = idx[a] < n[a] - 1 ? 1 : 0;
-          const float h = static_cast<float>(hi - lo);
-          grad[3 * at + a] =
-            h > 0.0f ? (d[at + hi * stride[a]] - d[at + lo * stride[a]]) / h : 0.0f;
-        }
+        VoxelDifferences(s, nb.below, nb.above, nb.h, nx, ny, i, j, grad + 3 * (k * slice + j * nx + i));
       }
     }
   }

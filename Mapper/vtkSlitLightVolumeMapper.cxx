@@ -970,10 +970,17 @@ bool vtkSlitLightVolumeMapper::PerSubVolumeInitialization(FrameState& f)
     f.needGradients = false; // (the components' own: SetUpComponents)
     f.kernel.go = slitlight::GradientOpacity();
   }
+  // Central differences are computed by the kernel from the densities as
+  // it samples (no gradient volume: 12 bytes a voxel); the Sobel operator's
+  // 27 voxels are stored.
   const bool sobel = this->GradientEstimator == SOBEL;
-  if (f.needGradients && (f.volume->gradient.empty() || f.volume->sobel != sobel))
+  if (f.needGradients && sobel && (f.volume->gradient.empty() || !f.volume->sobel))
   {
     slitlight::ComputeGradients(*f.volume, sobel, this->NumberOfThreads);
+  }
+  else if (!sobel && !f.volume->gradient.empty())
+  {
+    std::vector<float>().swap(f.volume->gradient);
   }
   this->UpdateTables(f);
   if (f.weightedCount > 1)
@@ -1181,7 +1188,7 @@ bool vtkSlitLightVolumeMapper::SetUpVolume(FrameState& f)
   }
   kv.density = volume->density.data();
   kv.nearest = f.property->GetInterpolationType() == VTK_NEAREST_INTERPOLATION;
-  kv.gradient = f.needGradients ? volume->gradient.data() : nullptr;
+  kv.gradient = f.needGradients && !volume->gradient.empty() ? volume->gradient.data() : nullptr;
   kv.colour = volume->colour.empty() ? nullptr : volume->colour.data();
   if (this->EmptySpaceSkipping)
   {
