@@ -26,11 +26,16 @@ struct Ellipsoid
   double value;      // CT-like value painted inside
 };
 
-// Painted in order: each one replaces what lies under it.
+// Painted in order: each one replaces what lies under it. The head sits a
+// little behind the centre and fits the default 128 x 128 x 113 volume
+// (z spans +-0.88) with its blurred edges; the nose protrudes from the face
+// towards -y, so that a light from beside the view casts its shadow on the
+// cheek (the default scene's visible shadow).
 const Ellipsoid kHead[] = {
-  { 0.0, 0.0, 0.0, 0.72, 0.95, 0.92, 0.0, 900.0 },     // skin and soft tissue
-  { 0.0, 0.0, 0.0, 0.68, 0.91, 0.88, 0.0, 2400.0 },    // skull
-  { 0.0, 0.0, 0.02, 0.63, 0.86, 0.83, 0.0, 1100.0 },   // brain
+  { 0.0, 0.05, 0.0, 0.72, 0.88, 0.84, 0.0, 900.0 },    // skin and soft tissue
+  { 0.0, -0.80, -0.12, 0.075, 0.15, 0.22, 0.0, 900.0 }, // nose
+  { 0.0, 0.05, 0.0, 0.68, 0.84, 0.80, 0.0, 2400.0 },   // skull
+  { 0.0, 0.05, 0.02, 0.63, 0.79, 0.75, 0.0, 1100.0 },  // brain
   { 0.13, 0.0, 0.05, 0.11, 0.31, 0.22, -18.0, 1020.0 },  // right ventricle
   { -0.13, 0.0, 0.05, 0.16, 0.41, 0.28, 18.0, 1020.0 },  // left ventricle
   { 0.0, 0.35, -0.15, 0.21, 0.25, 0.30, 0.0, 1160.0 },   // inner structure

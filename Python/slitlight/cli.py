@@ -24,8 +24,14 @@ PROG = "slitlight"
 #: f_s is --scattering C; 0.05 lights the phantom without saturating it).
 DEFAULT_SCATTERING = None
 #: The default light travels this many degrees off the view direction,
-#: towards the viewer's right (it comes from the front left), in the slice planes.
-DEFAULT_LIGHT_DEGREES = 30.0
+#: towards the viewer's right (it comes from the front left), in the slice
+#: planes: the phantom's nose casts its shadow on the right cheek.
+DEFAULT_LIGHT_DEGREES = 45.0
+#: Samples per voxel along the view rays unless --preset or --sample-distance
+#: is given: at one, a surface sharp compared with a step is drawn with rings
+#: under a side light (docs/model.md, "Not yet"); at four they are gone
+#: (high-pass 0.2-0.3 grey levels from the reference on the default scene).
+DEFAULT_SAMPLES_PER_VOXEL = 4.0
 
 
 class CliError(Exception):
@@ -147,6 +153,10 @@ def build_parser():
     render.add_argument("--window", nargs=2, type=_finite, metavar=("LO", "HI"),
                         help="density window in scalar units (default: soft tissue for the phantom, "
                         "the scalar range for a file)")
+    render.add_argument("--ambient", type=_unit_interval, default=None, metavar="A",
+                        help="Ambient of the material, lit by the light's white ambient colour "
+                        "(default 0.2, scenes.VTK_MATERIAL: VTK's look; 0 with --scattering: "
+                        "the paper's I_a = 0)")
     render.add_argument("--shading", type=_on_off, default=True, metavar="on|off",
                         help="Phong reflection (default on)")
     render.add_argument("--shadows", type=_on_off, default=True, metavar="on|off",
@@ -155,7 +165,8 @@ def build_parser():
                         help="adaptive termination threshold in [0, 1], 0 = off "
                         "(default: the mapper's, 0.002)")
     render.add_argument("--sample-distance", type=_non_negative, default=0.0, metavar="D",
-                        help="step along the view rays in world units (default 0: the smallest spacing)")
+                        help="step along the view rays in world units (default 0: the smallest spacing "
+                        f"/ {DEFAULT_SAMPLES_PER_VOXEL:g}, or the preset's)")
     render.add_argument("--preset", choices=tuple(PRESETS), default=None,
                         help="speed-and-accuracy preset (vtkSlitLightVolumeMapper.SetPreset; "
                         "docs/accuracy.md gives each one's time and error); default: the mapper's "
@@ -248,20 +259,27 @@ def build_scene(args):
     width, height = args.size
     ren, win = scenes.make_renderer(width, height)
     cam = scenes.look_at_volume(ren, image, args.azimuth, args.elevation, up=(0.0, 0.0, float(args.up_z_sign)))
+    white = (1.0, 1.0, 1.0)  # the ambient light; Ambient 0 (the paper's look) leaves it dark
     if args.light_position is not None:
-        scenes.add_light(ren, position=args.light_position, intensity=args.light_intensity)
+        scenes.add_light(ren, position=args.light_position, intensity=args.light_intensity, ambient_colour=white)
     else:
         direction = args.light_direction or default_light_direction(cam)
         if not any(direction):
             raise CliError("--light-direction must not be the zero vector")
-        scenes.add_light(ren, direction=direction, intensity=args.light_intensity)
+        scenes.add_light(ren, direction=direction, intensity=args.light_intensity, ambient_colour=white)
 
-    prop, scattering = scenes.paper_property(window, args.scattering, args.shading)
+    # VTK's look by default; the paper's (its Phong, I_a = 0) with --scattering.
+    material = scenes.VTK_MATERIAL if args.scattering is None else scenes.PAPER_MATERIAL
+    if args.ambient is not None:
+        material = (args.ambient,) + tuple(material[1:])
+    prop, scattering = scenes.paper_property(window, args.scattering, args.shading, material=material)
     vol, mapper = scenes.volume_actor(image, prop, scattering)
     mapper.SetDensityWindow(*window)
     mapper.SetShadows(1 if args.shadows else 0)
     if args.preset is not None:
         apply_preset(mapper, args.preset)
+    elif args.sample_distance == 0.0:
+        mapper.SetSamplesPerVoxel(DEFAULT_SAMPLES_PER_VOXEL)
     mapper.SetSampleDistance(args.sample_distance)  # 0, the default, keeps the preset's step
     if args.termination is not None:
         mapper.SetTerminationThreshold(args.termination)

@@ -43,6 +43,13 @@ PHANTOM_BONE = (1500.0, 2500.0)
 #: f_s = C rises from 0 over this fraction of the window (see paper_property).
 SCATTERING_RAMP = 0.1
 
+#: Phong materials (Ambient, Diffuse, Specular, SpecularPower): the paper's
+#: (I_a = 0) and VTK's look, within the range of the CT and MR presets that
+#: viewers ship (Ambient 0.1-0.3, Diffuse 0.6-1, Specular 0-0.5); its
+#: ambient needs a light with a non-black ambient colour (add_light).
+PAPER_MATERIAL = (0.0, 0.8, 0.3, 20.0)
+VTK_MATERIAL = (0.2, 0.9, 0.2, 10.0)
+
 
 def data_file(name):
     """Path of a file in the shared data folder, or None when it is absent."""
@@ -103,15 +110,16 @@ def read_volume(path):
     return image
 
 
-def paper_property(window, scattering=None, shade=True, opacity_unit=None, linear_absorption=True):
+def paper_property(window, scattering=None, shade=True, opacity_unit=None, linear_absorption=True,
+                   material=PAPER_MATERIAL):
     """The paper's transfer functions over a density window.
 
     Absorption f_a(d) = d (a ramp from 0 at the window's low end to 1 at its
     high end). scattering=C gives f_s(d) = C (returned separately for the
     mapper), rising from 0 over the window's lowest SCATTERING_RAMP: a jump
     of f_s at the window's edge would draw every sample step of the surface
-    as a ring. Colour is white. Phong: Diffuse 0.8, Specular 0.3,
-    power 20, Ambient 0 as in the paper.
+    as a ring. Colour is white. Phong: material, (Ambient, Diffuse,
+    Specular, SpecularPower); by default the paper's: 0, 0.8, 0.3, 20.
     """
     lo, hi = window
     prop = vtkVolumeProperty()
@@ -128,10 +136,11 @@ def paper_property(window, scattering=None, shade=True, opacity_unit=None, linea
     if opacity_unit:
         prop.SetScalarOpacityUnitDistance(opacity_unit)
     prop.SetShade(1 if shade else 0)
-    prop.SetAmbient(0.0)
-    prop.SetDiffuse(0.8)
-    prop.SetSpecular(0.3)
-    prop.SetSpecularPower(20.0)
+    ambient, diffuse, specular, power = material
+    prop.SetAmbient(ambient)
+    prop.SetDiffuse(diffuse)
+    prop.SetSpecular(specular)
+    prop.SetSpecularPower(power)
     fs = None
     if scattering is not None:
         fs = vtkPiecewiseFunction()
@@ -174,11 +183,13 @@ def look_at_volume(ren, image, azimuth=0.0, elevation=0.0, up=(0.0, 0.0, 1.0), f
     return cam
 
 
-def add_light(ren, position=None, direction=None, intensity=1.0):
-    """A positional light at position, or a directional light travelling along direction."""
+def add_light(ren, position=None, direction=None, intensity=1.0, ambient_colour=(0.0, 0.0, 0.0)):
+    """A positional light at position, or a directional light travelling along
+    direction; its ambient colour is vtkLight's black unless given."""
     light = vtkLight()
     light.SetLightTypeToSceneLight()
     light.SetIntensity(intensity)
+    light.SetAmbientColor(*ambient_colour)
     if position is not None:
         light.SetPositional(1)
         light.SetConeAngle(180.0)
