@@ -5,7 +5,8 @@
  * Produces unsigned short scalars in CT-like units: air 0, skin 900,
  * skull 2400, brain 1100, ventricles 1020 and a few inner structures, with
  * one voxel of anti-aliasing at every boundary. The head's long axis is the
- * slice axis (z) and it faces -y. The default scene of the slitlight package
+ * slice axis (z) and it faces -y, where its nose protrudes (a light from
+ * beside the view casts the nose's shadow on a cheek). The default scene of the slitlight package
  * renders it, since the real data must not be copied into the project.
  */
 #ifndef vtkSlitLightHeadPhantom_h
