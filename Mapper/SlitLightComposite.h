@@ -488,15 +488,32 @@ struct SliceLookup
   SLITLIGHT_INLINE vec4a Differences(int k, const Cell& c) const
   {
     const float* s = vol->density + k * slice;
+    const std::ptrdiff_t r = nx;
+    if (c.i > 0 && c.i + 2 < nx && c.j > 0 && c.j + 2 < ny && k > 0 && k + 1 < nz)
+    {
+      // Inside: every difference is over two voxels (VoxelDifferences' x 0.5f).
+      const float* p = s + c.at;
+      return Lerp4(Lerp4(Inner(p, 0), Inner(p, 1), c.fx), Lerp4(Inner(p, r), Inner(p, r + 1), c.fx), c.fy);
+    }
     const Neighbours nb = NeighbourSlices(vol->density, static_cast<std::ptrdiff_t>(slice), k, nz);
     const int i1 = c.i + di, j1 = c.j + (dj ? 1 : 0);
-    float v[4][3];
-    VoxelDifferences(s, nb.below, nb.above, nb.h, nx, ny, c.i, c.j, v[0]);
-    VoxelDifferences(s, nb.below, nb.above, nb.h, nx, ny, i1, c.j, v[1]);
-    VoxelDifferences(s, nb.below, nb.above, nb.h, nx, ny, c.i, j1, v[2]);
-    VoxelDifferences(s, nb.below, nb.above, nb.h, nx, ny, i1, j1, v[3]);
-    auto corner = [&v](int n) { return vec4a(v[n][0], v[n][1], v[n][2], 0.0f); };
-    return Lerp4(Lerp4(corner(0), corner(1), c.fx), Lerp4(corner(2), corner(3), c.fx), c.fy);
+    const vec4a a = Lerp4(Border(s, nb, c.i, c.j), Border(s, nb, i1, c.j), c.fx);
+    return Lerp4(a, Lerp4(Border(s, nb, c.i, j1), Border(s, nb, i1, j1), c.fx), c.fy);
+  }
+
+  /// The differences at voxel p + o, inside the volume (named functions, not lambdas: see Bilinear3).
+  SLITLIGHT_INLINE vec4a Inner(const float* p, std::ptrdiff_t o) const
+  {
+    const std::ptrdiff_t r = nx, z = static_cast<std::ptrdiff_t>(slice);
+    return vec4a((p[o + 1] - p[o - 1]) * 0.5f, (p[o + r] - p[o - r]) * 0.5f, (p[o + z] - p[o - z]) * 0.5f, 0.0f);
+  }
+
+  /// The differences at voxel (i, j) of slice s, anywhere.
+  SLITLIGHT_INLINE vec4a Border(const float* s, const Neighbours& nb, int i, int j) const
+  {
+    float g[3];
+    VoxelDifferences(s, nb.below, nb.above, nb.h, nx, ny, i, j, g);
+    return vec4a(g[0], g[1], g[2], 0.0f);
   }
 
   /// The interpolated colour of dependent components (c0 set): as the

@@ -46,6 +46,12 @@ void NormalizeDensity(const T* scalars, std::ptrdiff_t count, int stride, double
   }
 }
 
+/// 1 / h for a difference over h = 0, 1 or 2 voxels (0: none, the axis has one voxel).
+inline float Reciprocal(int h)
+{
+  return h == 2 ? 0.5f : h == 1 ? 1.0f : 0.0f;
+}
+
 /// Voxel (i, j, k)'s central differences of the normalized density in
 /// index units: one-sided at the borders, zero along an axis of one voxel.
 /// The kernel computes them on the fly from the densities (no gradient
@@ -55,13 +61,12 @@ void NormalizeDensity(const T* scalars, std::ptrdiff_t count, int stride, double
 inline void VoxelDifferences(const float* s, const float* sm, const float* sp, float hz,
   std::ptrdiff_t nx, std::ptrdiff_t ny, std::ptrdiff_t i, std::ptrdiff_t j, float g[3])
 {
+  // (x * 0.5f is x / 2.0f to the bit, and x * 1.0f is x: no divisions)
   const std::ptrdiff_t at = i + nx * j;
-  const std::ptrdiff_t xlo = i > 0 ? -1 : 0, xhi = i < nx - 1 ? 1 : 0;
-  const std::ptrdiff_t ylo = j > 0 ? -nx : 0, yhi = j < ny - 1 ? nx : 0;
-  const float hx = static_cast<float>(xhi - xlo), hy = static_cast<float>((yhi - ylo) / nx);
-  g[0] = hx > 0.0f ? (s[at + xhi] - s[at + xlo]) / hx : 0.0f;
-  g[1] = hy > 0.0f ? (s[at + yhi] - s[at + ylo]) / hy : 0.0f;
-  g[2] = hz > 0.0f ? (sp[at] - sm[at]) / hz : 0.0f;
+  const bool xl = i > 0, xh = i < nx - 1, yl = j > 0, yh = j < ny - 1;
+  g[0] = (s[at + xh] - s[at - xl]) * Reciprocal(xl + xh);
+  g[1] = (s[at + (yh ? nx : 0)] - s[at - (yl ? nx : 0)]) * Reciprocal(yl + yh);
+  g[2] = (sp[at] - sm[at]) * (hz > 1.5f ? 0.5f : hz > 0.5f ? 1.0f : 0.0f);
 }
 
 /// The slices below and above slice k of d (the slice itself at the first
