@@ -10,6 +10,7 @@ set(private_headers
   SlitLightRegion.h
   SlitLightImage.h
   SlitLightVolumePrep.h
+  SlitLightChecks.h
   SlitLightGeometry.h
   SlitLightTables.h
   SlitLightPrepared.h
@@ -19,7 +20,7 @@ set(private_headers
 
 vtk_module_add_module(SlitLight::vtkSlitLight
   CLASSES ${classes}
-  SOURCES SlitLightGeometry.cxx SlitLightReslice.cxx SlitLightTables.cxx
+  SOURCES SlitLightChecks.cxx SlitLightGeometry.cxx SlitLightReslice.cxx SlitLightTables.cxx
   PRIVATE_HEADERS ${private_headers})
 vtk_module_link(SlitLight::vtkSlitLight PRIVATE glm::glm)
 # GLM's aligned vec4 in SSE registers where the processor has them

@@ -217,7 +217,8 @@ glm::dvec3 ToLight(vtkLight* vtkL)
   double pos[3], focal[3];
   vtkL->GetTransformedPosition(pos);
   vtkL->GetTransformedFocalPoint(focal);
-  const glm::dvec3 to(pos[0] - focal[0], pos[1] - focal[1], pos[2] - focal[2]);
+  glm::dvec3 to(pos[0] - focal[0], pos[1] - focal[1], pos[2] - focal[2]);
+  to /= std::max(std::abs(to.x), std::max(std::abs(to.y), std::abs(to.z))); // (a tiny or huge one: no under/overflow)
   const double len = glm::length(to);
   return len > 0.0 && std::isfinite(len) ? to / len : glm::dvec3(0.0);
 }
@@ -264,7 +265,8 @@ Light PlaneLight(const ImageFrame& f, vtkLight* vtkL, bool& offPlane)
   // direction projected onto the slice planes.
   const glm::dvec3 to = ToLight(vtkL);
   l.toLight = glm::length(to) > 0.0 ? InFrame(f, to) : glm::vec3(0.0f, -1.0f, 0.0f);
-  const glm::dvec3 travel = glm::dvec3(focal[0], focal[1], focal[2]) - p;
+  glm::dvec3 travel = glm::dvec3(focal[0], focal[1], focal[2]) - p;
+  travel /= std::max(std::abs(travel.x), std::max(std::abs(travel.y), std::abs(travel.z)));
   glm::dvec2 inPlane(glm::dot(travel, f.right), glm::dot(travel, f.dop));
   const double len = glm::length(inPlane), full = glm::length(travel);
   if (!(len > 0.0))

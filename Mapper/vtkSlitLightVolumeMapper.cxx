@@ -1,5 +1,6 @@
 #include "vtkSlitLightVolumeMapper.h"
 
+#include "SlitLightChecks.h"
 #include "SlitLightGeometry.h"
 #include "SlitLightImage.h"
 #include "SlitLightKernel.h"
@@ -34,6 +35,7 @@
 #include "vtkVolumeProperty.h"
 
 #include <array>
+#include <sstream>
 #include <string>
 #include <limits>
 #include <new>
@@ -108,6 +110,10 @@ struct vtkSlitLightVolumeMapper::Internals
   std::array<double, 16> reslicedSourceMatrix{};
   vtkMTimeType reslicedFrom = 0;
   vtkDataArray* scalarsUsed = nullptr;
+  vtkImageData* inputUsed = nullptr;
+  vtkAlgorithm* failedSource = nullptr; // the input's source whose last update failed
+  vtkMTimeType failedOutputTime = 0;    // its output's time then
+  std::string sourceProblem;
   int componentUsed = 0;
   double windowUsed[2] = { 0.0, 0.0 };
   bool gradientsWanted = false;
@@ -283,6 +289,11 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImageOrError(
     vtkErrorMacro("Out of memory: the volume, the image or the samples per ray are too large.");
     return nullptr;
   }
+  catch (const std::length_error&)
+  {
+    vtkErrorMacro("Out of memory: the volume, the image or the samples per ray are too large.");
+    return nullptr;
+  }
 }
 
 /// What one render works out, stage by stage (RenderImage).
@@ -348,7 +359,7 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
 bool vtkSlitLightVolumeMapper::PerImageInitialization(FrameState& f)
 {
   return this->CheckInput(f) && this->SelectBlend(f) && this->SelectWindow(f) &&
-    this->UpdateDensities(f) && this->UpdateColours(f) && this->SetUpCamera(f);
+    this->UpdateDensities(f) && this->UpdateColours(f) && this->SetUpCamera(f) && this->CheckScene(f);
 }
 
 bool vtkSlitLightVolumeMapper::CheckInput(FrameState& f)
@@ -363,7 +374,10 @@ bool vtkSlitLightVolumeMapper::CheckInput(FrameState& f)
     vtkErrorMacro("No input: connect a vtkImageData to the mapper.");
     return false;
   }
-  this->GetInputAlgorithm()->Update();
+  if (!this->UpdateInput())
+  {
+    return false;
+  }
   f.input = vtkImageData::SafeDownCast(this->GetInput());
   if (!f.input)
   {
@@ -398,7 +412,7 @@ bool vtkSlitLightVolumeMapper::CheckInput(FrameState& f)
   f.height = renSize ? renSize[1] : 0;
   if (f.width < 1 || f.height < 1)
   {
-    vtkErrorMacro("The renderer has no size: set the render window's size.");
+    vtkErrorMacro(<< slitlight::RendererSizeProblem(f.ren));
     return false;
   }
   // The property's functions and material: the selected independent
@@ -457,6 +471,12 @@ bool vtkSlitLightVolumeMapper::SelectWindow(FrameState& f)
     vtkErrorMacro("The density window (" << f.window[0] << ", " << f.window[1] << ") is not finite.");
     return false;
   }
+  if (f.window[1] < f.window[0])
+  {
+    vtkErrorMacro("The density window (" << f.window[0] << ", " << f.window[1]
+                                         << ") is inverted: give lo < hi, or (0, 0) for the scalars' range.");
+    return false;
+  }
   if (!(f.window[1] > f.window[0]))
   {
     // NaN and Inf voxels count as the window's minimum: the window is the finite range.
@@ -467,6 +487,12 @@ bool vtkSlitLightVolumeMapper::SelectWindow(FrameState& f)
       return false;
     }
   }
+  if (!std::isfinite(f.window[1] - f.window[0]))
+  {
+    vtkErrorMacro("The density window (" << f.window[0] << ", " << f.window[1]
+                                         << ") is wider than the largest double: set a narrower one.");
+    return false;
+  }
   return true;
 }
 
@@ -476,7 +502,9 @@ bool vtkSlitLightVolumeMapper::UpdateDensities(FrameState& f)
   // the window stand.
   Internals& impl = *this->Impl;
   vtkDataArray* scalars = f.scalars;
-  if (impl.scalarsUsed == scalars && impl.componentUsed == f.component &&
+  // (keyed on the input too: two images may share one scalars array)
+  if (impl.scalarsUsed == scalars && impl.inputUsed == f.input && impl.componentUsed == f.component &&
+    std::equal(f.sampleDims, f.sampleDims + 3, impl.source.dims) &&
     impl.windowUsed[0] == f.window[0] && impl.windowUsed[1] == f.window[1] &&
     impl.source.builtFrom >= scalars->GetMTime() && impl.source.builtFrom >= f.input->GetMTime())
   {
@@ -495,6 +523,7 @@ bool vtkSlitLightVolumeMapper::UpdateDensities(FrameState& f)
   std::copy(f.sampleDims, f.sampleDims + 3, impl.source.dims);
   impl.source.builtFrom = std::max(scalars->GetMTime(), f.input->GetMTime());
   impl.scalarsUsed = scalars;
+  impl.inputUsed = f.input;
   impl.componentUsed = f.component;
   impl.windowUsed[0] = f.window[0];
   impl.windowUsed[1] = f.window[1];
@@ -755,14 +784,13 @@ void vtkSlitLightVolumeMapper::SelectLight(FrameState& f)
   lights->InitTraversal();
   for (vtkLight* l = lights->GetNextItem(); l; l = lights->GetNextItem())
   {
-    double p[3];
-    l->GetTransformedPosition(p);
-    if (l->GetPositional() && !(std::isfinite(p[0]) && std::isfinite(p[1]) && std::isfinite(p[2])))
+    const std::string problem = l->GetSwitch() ? slitlight::LightProblem(l) : std::string();
+    if (!problem.empty())
     {
-      if (l->GetSwitch() && !this->WarnedLightPosition)
+      if (!this->WarnedLightPosition)
       {
-        vtkWarningMacro("A positional light's position is not finite (" << p[0] << ", " << p[1] << ", "
-                                                                        << p[2] << "): it is not used.");
+        vtkWarningMacro("A " << (l->GetPositional() ? "positional" : "directional") << " light is not used: "
+                             << problem << ".");
         this->WarnedLightPosition = true;
       }
       continue;
@@ -1610,4 +1638,92 @@ void vtkSlitLightVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "LockSampleDistanceToInputSpacing: " << this->LockSampleDistanceToInputSpacing << "\n";
   os << indent << "FinalColorWindow: " << this->FinalColorWindow << "\n";
   os << indent << "FinalColorLevel: " << this->FinalColorLevel << "\n";
+}
+
+bool vtkSlitLightVolumeMapper::UpdateInput()
+{
+  // A source that fails (a reader without its file) keeps an old or empty
+  // output: an error, never a black image, also while it is not re-run.
+  Internals& impl = *this->Impl;
+  int port = 0;
+  vtkAlgorithm* source = this->GetInputAlgorithm(0, 0, port);
+  std::string problem = slitlight::UpdateSource(source, port);
+  vtkDataObject* output = source->GetOutputDataObject(port);
+  const vtkMTimeType outputTime = output ? output->GetMTime() : 0;
+  if (problem.empty() && impl.failedSource == source && impl.failedOutputTime == outputTime)
+  {
+    problem = impl.sourceProblem;
+  }
+  impl.failedSource = problem.empty() ? nullptr : source;
+  impl.failedOutputTime = outputTime;
+  impl.sourceProblem = problem;
+  if (!problem.empty())
+  {
+    vtkErrorMacro(<< problem);
+    return false;
+  }
+  return true;
+}
+
+bool vtkSlitLightVolumeMapper::CheckScene(FrameState& f)
+{
+  // Hostile input where it enters (docs/stability.md): without these the
+  // frame's arithmetic gives a black image, a misleading error or a crash.
+  const double* m = &f.indexToWorld->Element[0][0];
+  std::string problem = slitlight::IndexToWorldProblem(m, f.sampleDims);
+  double centre[3], diagonal = 0.0;
+  for (int r = 0; r < 3 && problem.empty(); ++r)
+  {
+    double e = 0.0;
+    centre[r] = m[4 * r + 3];
+    for (int a = 0; a < 3; ++a)
+    {
+      e += std::abs(m[4 * r + a]) * (f.sampleDims[a] - 1);
+      centre[r] += m[4 * r + a] * 0.5 * (f.sampleDims[a] - 1);
+    }
+    diagonal += e * e;
+  }
+  diagonal = std::sqrt(diagonal) + f.minSpacing; // (a lone sample is a voxel thick)
+  if (problem.empty())
+  {
+    problem = slitlight::CameraProblem(f.cam, centre, diagonal);
+  }
+  if (problem.empty())
+  {
+    problem = slitlight::PropertyProblem(
+      f.property, f.tfComponent, UsesGradientOpacity(f.property, f.tfComponent));
+  }
+  if (problem.empty())
+  {
+    std::vector<std::pair<const char*, double>> settings = { { "SampleDistance", this->SampleDistance },
+      { "InteractiveSampleDistance", this->InteractiveSampleDistance },
+      { "SamplesPerVoxel", this->SamplesPerVoxel }, { "TerminationThreshold", this->TerminationThreshold },
+      { "LightRaySpacing", this->LightRaySpacing }, { "ImageSampleDistance", this->ImageSampleDistance },
+      { "MinimumImageSampleDistance", this->MinimumImageSampleDistance },
+      { "MaximumImageSampleDistance", this->MaximumImageSampleDistance },
+      { "AverageIPScalarRange", this->AverageIPScalarRange[0] },
+      { "AverageIPScalarRange", this->AverageIPScalarRange[1] } };
+    for (int k = 0; k < 6 && this->Cropping; ++k)
+    {
+      settings.emplace_back("A cropping region plane", this->CroppingRegionPlanes[k]);
+    }
+    problem = slitlight::SettingProblem(settings);
+  }
+  if (problem.empty())
+  {
+    problem = slitlight::ClippingProblem(this->ClippingPlanes);
+  }
+  if (problem.empty() && !(f.step <= diagonal))
+  {
+    std::ostringstream s;
+    s << "The sample distance " << f.step << " is longer than the volume's diagonal " << diagonal
+      << ": its rays would take one sample or none; lower SampleDistance.";
+    problem = s.str();
+  }
+  if (!problem.empty())
+  {
+    vtkErrorMacro(<< problem);
+    return false;
+  }
+  return true;
 }

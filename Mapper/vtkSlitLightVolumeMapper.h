@@ -468,6 +468,11 @@ protected:
   ///@{
   /// The steps of those stages.
   bool CheckInput(FrameState& f);
+  /// Updates the input's pipeline; false (with an error) when it failed.
+  bool UpdateInput();
+  /// The volume's matrix, the camera, the property, the mapper's numbers
+  /// and clipping planes: one error for the first that cannot be rendered.
+  bool CheckScene(FrameState& f);
   bool SelectBlend(FrameState& f);
   bool SelectWindow(FrameState& f);
   bool UpdateDensities(FrameState& f);

@@ -157,3 +157,43 @@ def test_command_line_window_in_exponent_notation():
     assert "expected 2 arguments" not in result.stderr
     result = run_cli("render", "-o", "/dev/null", "--size", "16", "16", "--window", "-inf", "3")
     assert result.returncode == 2 and "not a finite number" in result.stderr
+
+
+def test_a_light_without_a_direction_or_with_nan_is_left_out_with_a_warning():
+    # A directional light from a point to itself, at NaN or Inf, or with a
+    # NaN intensity or colour: left out as a NaN positional light is (it was
+    # taken as a headlight with an unrelated warning, or shaded black).
+    from vtkmodules.vtkRenderingCore import vtkLight
+
+    def zero(l):
+        l.SetPosition(1.0, 1.0, 1.0)
+        l.SetFocalPoint(1.0, 1.0, 1.0)
+
+    nan = float("nan")
+    breaks = [zero, lambda l: l.SetPosition(nan, 0.0, 0.0), lambda l: l.SetFocalPoint(float("inf"), 0, 0),
+              lambda l: l.SetIntensity(nan), lambda l: l.SetColor(nan, 1.0, 1.0)]
+    reference = scene().render()  # the headlight
+    for brk in breaks:
+        s = scene()
+        warnings = []
+        s.mapper.AddObserver(vtkCommand.WarningEvent, lambda o, e: warnings.append(e))
+        light = vtkLight()
+        light.SetLightTypeToSceneLight()
+        light.SetPositional(0)
+        light.SetPosition(0.0, -1.0, 0.0)
+        light.SetFocalPoint(0.0, 0.0, 0.0)
+        brk(light)
+        s.ren.AddLight(light)
+        img = s.render()
+        np.testing.assert_array_equal(img, reference)
+        assert len(warnings) == 1
+
+
+def test_a_tiny_light_direction_is_a_direction():
+    # (1e-320, 0, 0) is along x: normalized after scaling (its length underflowed to 0)
+    lit = []
+    for scale in (1.0, 1e-320):
+        s = scene()
+        directional(s.ren, (scale, 0.0, 0.0))
+        lit.append(s.render())
+    np.testing.assert_array_equal(lit[0], lit[1])
