@@ -192,14 +192,24 @@ std::string IndexToWorldProblem(const double m[16], const int dims[3])
     return "The volume's axes are degenerate (its direction matrix or the vtkVolume's matrix is "
            "singular): give it three independent axes.";
   }
-  double centre[3];
+  double centre[3], across[3];
   for (int r = 0; r < 3; ++r)
   {
     centre[r] = m[4 * r + 3];
+    across[r] = 0.0;
     for (int a = 0; a < 3; ++a)
     {
       centre[r] += columns[a][r] * 0.5 * (dims[a] - 1);
+      across[r] += std::abs(columns[a][r]) * (dims[a] - 1);
     }
+  }
+  if (!(Length(across) / shortest <= kMaxVoxelsFromOrigin))
+  {
+    std::ostringstream s;
+    s << "The volume is " << Length(across) / shortest << " of its smallest voxels (" << shortest
+      << ") across: beyond " << kMaxVoxelsFromOrigin
+      << " its samples lose their positions; resample it to a less extreme aspect ratio.";
+    return s.str();
   }
   const double far = Length(centre) / shortest;
   if (!(far <= kMaxVoxelsFromOrigin))

@@ -16,7 +16,7 @@ import sys
 import warnings
 
 from .quality import PRESETS, apply_preset
-from .reading import VolumeWarning, best_error, caught_messages, warnings_of
+from .reading import VolumeWarning, best_error, caught_messages, not_regular, warnings_of
 
 PROG = "slitlight"
 
@@ -66,6 +66,13 @@ def _non_negative(text):
     value = _finite(text)
     if value < 0.0:
         raise argparse.ArgumentTypeError(f"must not be negative, not {text}")
+    return value
+
+
+def _positive(text):
+    value = _finite(text)
+    if not value > 0.0:
+        raise argparse.ArgumentTypeError(f"must be positive, not {text}")
     return value
 
 
@@ -147,6 +154,11 @@ def build_parser():
     render.add_argument("--window", nargs=2, type=_finite, metavar=("LO", "HI"),
                         help="density window in scalar units (default: soft tissue for the phantom, "
                         "the scalar range for a file)")
+    render.add_argument("--component", type=_whole_number(0, 1023, "components"), default=None, metavar="K",
+                        help="the component to render of a file with several per voxel (required then)")
+    render.add_argument("--unit-distance", type=_positive, default=None, metavar="D",
+                        help="the world distance the absorption is per (ScalarOpacityUnitDistance; "
+                        "default 1, VTK's)")
     render.add_argument("--shading", type=_on_off, default=True, metavar="on|off",
                         help="Phong reflection (default on)")
     render.add_argument("--shadows", type=_on_off, default=True, metavar="on|off",
@@ -210,7 +222,7 @@ def default_light_direction(cam, degrees=DEFAULT_LIGHT_DEGREES):
 
 def finite_range(image):
     """The scalars' range over their finite values, as the mapper's default
-    window (NaN and Inf voxels count as its minimum); (0, 0) when none is."""
+    window (NaN and Inf voxels count as its minimum); None when none is."""
     import numpy as np
     from vtkmodules.util.numpy_support import vtk_to_numpy
 
@@ -219,7 +231,49 @@ def finite_range(image):
         return image.GetScalarRange()
     values = vtk_to_numpy(scalars)
     values = values[np.isfinite(values)] if values.dtype.kind == "f" else values
-    return (float(values.min()), float(values.max())) if values.size else (0.0, 0.0)
+    return (float(values.min()), float(values.max())) if values.size else None
+
+
+def one_component(image, args):
+    """The image, or its --component'th component when it has several (the
+    command line renders one; the mapper would ask for component weights)."""
+    scalars = image.GetPointData().GetScalars()
+    n = scalars.GetNumberOfComponents() if scalars is not None else 1
+    k = args.component
+    if n == 1 and k in (None, 0):
+        return image
+    if n == 1 or k is None or k >= n:
+        raise CliError(f"{args.input} has {n} component{'s' if n > 1 else ''} per voxel: "
+                       f"choose the one to render with --component 0..{n - 1}")
+    from vtkmodules.vtkImagingCore import vtkImageExtractComponents
+
+    extract = vtkImageExtractComponents()
+    extract.SetInputData(image)
+    extract.SetComponents(k)
+    extract.Update()
+    return extract.GetOutput()
+
+
+def scale_warnings(image, args, data_range, window):
+    """Warnings (printed once the picture is rendered) for a picture that is
+    black or solid for a reason the user may not see: the window beyond the
+    data, or voxels far smaller or larger than the opacity unit distance."""
+    found = []
+    warn = found.append
+    if args.window is not None and window[0] >= data_range[1]:
+        warn([f"--window {window[0]:g} {window[1]:g} lies above every voxel's value (at most "
+              f"{data_range[1]:g}): the volume is transparent"])
+    spacing = [abs(v) for v in image.GetSpacing() if abs(v) > 0.0]
+    if args.unit_distance is None and spacing:
+        b = image.GetBounds()
+        across = math.hypot(b[1] - b[0], b[3] - b[2], b[5] - b[4]) + min(spacing)
+        if across < 1e-3:
+            warn([f"the volume is {across:g} world units across, a tiny part of the opacity unit distance 1: "
+                  f"it is nearly transparent (--unit-distance {min(spacing):g} absorbs per voxel)"])
+        elif min(spacing) > 1e3:
+            warn([f"the volume's voxels are {min(spacing):g} opacity unit distances: its first samples are "
+                  f"opaque (--unit-distance {min(spacing):g} absorbs per voxel)"])
+    return [w for ws in found for w in ws]
 
 
 def build_scene(args):
@@ -228,11 +282,14 @@ def build_scene(args):
     from . import scenes
 
     if args.input is None:
-        image = scenes.phantom()
+        image = one_component(scenes.phantom(), args)
         window = scenes.PHANTOM_SOFT_TISSUE
     else:
-        image = load_input(args.input)
+        image = one_component(load_input(args.input), args)
         window = finite_range(image)
+        if window is None:
+            raise CliError(f"{args.input} has no finite voxel (every one is NaN or Inf): nothing to render")
+    data_range = finite_range(image) if args.input is None else window
     if args.window is not None:
         window = tuple(args.window)
         if not window[1] > window[0]:
@@ -245,6 +302,7 @@ def build_scene(args):
             warn(["the volume is constant: it has no gradient to shade, rendered unshaded"])
             args.shading = False
 
+    args.later_warnings = scale_warnings(image, args, data_range, window)
     width, height = args.size
     ren, win = scenes.make_renderer(width, height)
     cam = scenes.look_at_volume(ren, image, args.azimuth, args.elevation, up=(0.0, 0.0, float(args.up_z_sign)))
@@ -256,7 +314,7 @@ def build_scene(args):
             raise CliError("--light-direction must not be the zero vector")
         scenes.add_light(ren, direction=direction, intensity=args.light_intensity)
 
-    prop, scattering = scenes.paper_property(window, args.scattering, args.shading)
+    prop, scattering = scenes.paper_property(window, args.scattering, args.shading, args.unit_distance)
     vol, mapper = scenes.volume_actor(image, prop, scattering)
     mapper.SetDensityWindow(*window)
     mapper.SetShadows(1 if args.shadows else 0)
@@ -269,15 +327,27 @@ def build_scene(args):
     return ren, win, vol, mapper
 
 
-def render_command(args):
-    from . import scenes
-
-    out = args.output
+def check_output(out):
+    """Refuses, before rendering, an output path that cannot take the PNG:
+    a missing or unwritable folder, a folder, a FIFO or a device (writing
+    a FIFO blocks until something reads it)."""
     folder = os.path.dirname(os.path.abspath(out))
     if not os.path.isdir(folder):
         raise CliError(f"cannot write {out}: no such folder {folder}")
     if os.path.isdir(out):
         raise CliError(f"cannot write {out}: it is a folder")
+    kind = not_regular(out)
+    if kind:
+        raise CliError(f"cannot write {out}: it is {kind}, not a regular file")
+    if not os.access(out if os.path.exists(out) else folder, os.W_OK):
+        raise CliError(f"cannot write {out}: permission denied")
+
+
+def render_command(args):
+    from . import scenes
+
+    out = args.output
+    check_output(out)
 
     ren, win, vol, mapper = build_scene(args)
     width, height = args.size
@@ -286,14 +356,17 @@ def render_command(args):
     if result is None:
         reason = best_error(messages)
         raise CliError(f"rendering failed: {reason or 'the mapper returned no image'}")
-    warn(warnings_of(messages))
+    warn(getattr(args, "later_warnings", []) + warnings_of(messages))
 
     rgba = scenes.image_to_numpy(result)
-    with caught_messages() as messages:
-        scenes.write_png(rgba, out)
-    problem = best_error(messages)
-    if problem or not os.path.isfile(out) or os.path.getsize(out) == 0:
-        raise CliError(f"cannot write {out}: {problem or 'nothing was written'}")
+    try:
+        with caught_messages() as messages:
+            png = scenes.png_bytes(rgba)
+        if not png:
+            raise CliError(f"cannot write {out}: {best_error(messages) or 'the PNG writer gave no bytes'}")
+        scenes.write_file(out, png)
+    except OSError as e:
+        raise CliError(f"cannot write {out}: {e.strerror or e}") from None
     print(f"wrote {out} ({width}x{height}) in {mapper.GetLastRenderTime():.3f} s")
     return 0
 
@@ -311,7 +384,7 @@ def main(argv=None):
     args = parser.parse_args(argv)
     try:
         return args.func(args)
-    except (CliError, ValueError, RuntimeError, OSError, ImportError) as e:
+    except (CliError, ValueError, RuntimeError, OSError, ImportError, ArithmeticError) as e:
         print(f"{PROG}: error: {one_line(e)}", file=sys.stderr)
         return 1
     except KeyboardInterrupt:

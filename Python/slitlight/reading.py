@@ -13,6 +13,7 @@ import contextlib
 import math
 import os
 import re
+import stat
 import sys
 import tempfile
 
@@ -163,25 +164,143 @@ def _unreadable(path, error):
     return ValueError(f"cannot read volume {path}: {error.strerror or error}")
 
 
-def check_metaimage(path):
-    """Raises ValueError when the voxel data a MetaImage header names is
-    missing or shorter than the header says (vtkMetaImageReader reads a
-    truncated file without failing)."""
+def not_regular(path):
+    """What a path is when it exists but is no regular file ("a FIFO", "a
+    folder", ...), or None: reading a FIFO or a device blocks or never ends."""
     try:
-        with open(path, "rb") as f:
-            head = f.read(1 << 16)
-    except OSError as e:
-        raise _unreadable(path, e) from None
-    fields, header_end = {}, None
-    offset = 0
+        mode = os.stat(path).st_mode
+    except OSError:
+        return None
+    for test, kind in ((stat.S_ISREG, None), (stat.S_ISDIR, "a folder"), (stat.S_ISFIFO, "a FIFO"),
+                       (stat.S_ISCHR, "a character device"), (stat.S_ISBLK, "a block device"),
+                       (stat.S_ISSOCK, "a socket")):
+        if test(mode):
+            return kind
+    return "not a regular file"
+
+
+def check_regular_file(path):
+    """Raises ValueError when path exists and is no regular file."""
+    kind = not_regular(path)
+    if kind:
+        raise ValueError(f"cannot read volume {path}: it is {kind}, not a regular file")
+
+
+def available_memory():
+    """Bytes this process may still allocate: the system's available memory
+    and what its address-space limit (RLIMIT_AS) leaves, the smaller."""
+    import resource
+
+    limits = []
+    try:
+        with open("/proc/meminfo") as f:
+            for line in f:
+                if line.startswith(("MemAvailable:", "SwapFree:")):
+                    limits.append(int(line.split()[1]) * 1024)
+        limits = [sum(limits)] if limits else []
+    except (OSError, ValueError):
+        limits = []
+    soft, _ = resource.getrlimit(resource.RLIMIT_AS)
+    if soft != resource.RLIM_INFINITY:
+        used = 0
+        try:
+            with open("/proc/self/status") as f:
+                used = next((int(l.split()[1]) * 1024 for l in f if l.startswith("VmSize:")), 0)
+        except (OSError, ValueError):
+            pass
+        limits.append(max(0, soft - used))
+    return min(limits) if limits else float("inf")
+
+
+def check_allocation(path, dims, nbytes):
+    """Raises ValueError when the reader would need more memory than there is
+    (it aborts in std::bad_alloc instead of failing)."""
+    have = available_memory()
+    if nbytes > have:
+        shape = " x ".join(str(d) for d in dims)
+        raise ValueError(f"cannot read volume {path}: its header claims {shape} voxels ({nbytes} bytes), "
+                         f"more than the {int(have)} bytes of memory available")
+
+
+def check_decompressed(path, data_path, start, length, want, gzip_format=False):
+    """Raises ValueError unless the compressed stream at start (length bytes,
+    or to the end of the file) inflates to at least `want` bytes without a
+    zlib error (corrupt or truncated data would be rendered as garbage or
+    zeros). At most want + 1 MiB is inflated, in chunks, and none of it kept."""
+    import zlib
+
+    inflater = zlib.decompressobj(31 if gzip_format else 47)  # (47: zlib or gzip header)
+    name = os.path.basename(data_path)
+    out = 0
+    with open(data_path, "rb") as f:
+        f.seek(start)
+        left = length if length is not None else float("inf")
+        while left > 0 and not inflater.eof and out <= want + (1 << 20):
+            chunk = f.read(int(min(left, 1 << 20)))
+            if not chunk:
+                break
+            left -= len(chunk)
+            try:
+                out += len(inflater.decompress(chunk, (1 << 22)))
+                while inflater.unconsumed_tail and out <= want + (1 << 20):
+                    out += len(inflater.decompress(inflater.unconsumed_tail, (1 << 22)))
+            except zlib.error as e:
+                raise ValueError(f"cannot read volume {path}: the compressed data in {name} is corrupt "
+                                 f"(zlib: {e})") from None
+    if out < want:
+        raise ValueError(f"cannot read volume {path}: the compressed data in {name} inflates to {out} of "
+                         f"the {want} bytes its header claims (truncated or corrupt)")
+
+
+def _metaimage_fields(head):
+    """The header's fields and the offset where a LOCAL file's data starts."""
+    fields, offset = {}, 0
     for raw in head.splitlines(keepends=True):
         offset += len(raw)
         key, sep, value = raw.decode("latin-1").partition("=")
         if sep:
             fields[key.strip()] = value.strip()
             if key.strip() == "ElementDataFile":
-                header_end = offset
-                break
+                return fields, offset
+    return fields, None
+
+
+def _metaimage_shape(path, fields):
+    """(dims, bytes of voxel data) the header claims, or None when it gives
+    no full shape (left to the reader's own message); raises ValueError for
+    one the reader would abort or hang on."""
+    ndims, dims = fields.get("NDims"), fields.get("DimSize")
+    if ndims is None or dims is None:
+        return None
+    try:
+        ndims, dims = int(ndims), [int(v) for v in dims.split()]
+        channels = int(fields.get("ElementNumberOfChannels", "1"))
+    except ValueError:
+        return None
+    if not 1 <= ndims <= 3:
+        raise ValueError(f"cannot read volume {path}: NDims = {ndims}, but a volume has 1 to 3 dimensions")
+    if len(dims) != ndims or min(dims) < 1 or channels < 1:
+        raise ValueError(f"cannot read volume {path}: DimSize = {fields['DimSize']} is not {ndims} positive "
+                         f"sizes, or ElementNumberOfChannels = {channels} is not positive")
+    size = _ELEMENT_BYTES.get(fields.get("ElementType", ""))
+    return (dims, size * channels * math.prod(dims)) if size else None
+
+
+def check_metaimage(path):
+    """Raises ValueError when a MetaImage header's voxels cannot be read as it
+    says: a shape the reader aborts or hangs on, more voxels than memory,
+    its data file missing or no regular file, raw data shorter than the
+    header says (vtkMetaImageReader reads a truncated file without failing),
+    or compressed data that is corrupt or inflates short."""
+    try:
+        with open(path, "rb") as f:
+            head = f.read(1 << 16)
+    except OSError as e:
+        raise _unreadable(path, e) from None
+    fields, header_end = _metaimage_fields(head)
+    shape = _metaimage_shape(path, fields)
+    if shape:
+        check_allocation(path, *shape)
     data_file = fields.get("ElementDataFile")
     if not data_file or data_file.upper() == "LIST" or "%" in data_file or " " in data_file:
         return  # no header, or data in several files: left to the reader
@@ -191,31 +310,97 @@ def check_metaimage(path):
     else:
         data_path = os.path.join(os.path.dirname(path), data_file)
         start = 0
-        if not os.path.isfile(data_path):
+        if not os.path.exists(data_path):
             raise ValueError(f"cannot read volume {path}: its data file {data_file} does not exist")
+        kind = not_regular(data_path)
+        if kind:
+            raise ValueError(f"cannot read volume {path}: its data file {data_file} is {kind}, not a regular file")
+        if os.path.samefile(data_path, path):
+            raise ValueError(f"cannot read volume {path}: its data file {data_file} is the header itself")
     try:
         header_size = int(fields.get("HeaderSize", "0"))
     except ValueError:
         return
     have = os.path.getsize(data_path) - start
-    if fields.get("CompressedData", "False").lower() == "true":
+    compressed = fields.get("CompressedData", "False").lower() == "true"
+    if compressed:
         want = fields.get("CompressedDataSize")
         if want is None or not want.isdigit():
             return  # the reader's own message tells
         want = int(want)
     else:
-        try:
-            dims = [int(v) for v in fields.get("DimSize", "").split()]
-            channels = int(fields.get("ElementNumberOfChannels", "1"))
-        except ValueError:
+        if shape is None or header_size < 0:
             return
-        size = _ELEMENT_BYTES.get(fields.get("ElementType", ""))
-        if not dims or size is None or header_size < 0:
-            return
-        want = header_size + size * channels * math.prod(dims)
+        want = header_size + shape[1]
     if have < want:
         where = data_file if data_file.upper() != "LOCAL" else name
         raise ValueError(f"cannot read volume {path}: {where} is truncated ({have} of {want} bytes)")
+    if compressed and shape is not None:
+        check_decompressed(path, data_path, start, want, shape[1])
+
+
+#: Bytes per voxel of the NIfTI datatypes.
+_NIFTI_BYTES = {2: 1, 4: 2, 8: 4, 16: 4, 32: 8, 64: 8, 128: 3, 256: 1, 512: 2, 768: 4, 1024: 8,
+                1280: 8, 1536: 16, 1792: 16, 2048: 32, 2304: 4}
+
+
+def _nifti_header(head):
+    """(dims, datatype, vox_offset, one file) of a NIfTI-1 or -2 header, or None."""
+    import struct
+
+    for order in "<>":
+        if len(head) >= 348 and struct.unpack(order + "i", head[:4])[0] == 348:
+            dim = struct.unpack(order + "8h", head[40:56])
+            datatype = struct.unpack(order + "h", head[70:72])[0]
+            offset = struct.unpack(order + "f", head[108:112])[0]
+            return dim, datatype, offset, head[344:347] == b"n+1"
+        if len(head) >= 540 and struct.unpack(order + "i", head[:4])[0] == 540:
+            dim = struct.unpack(order + "8q", head[16:80])
+            datatype = struct.unpack(order + "h", head[12:14])[0]
+            offset = struct.unpack(order + "q", head[168:176])[0]
+            return dim, datatype, offset, head[4:8] == b"n+2\0"
+    return None
+
+
+def check_nifti(path):
+    """Raises ValueError when a NIfTI header's voxels cannot be read as it
+    says: an unknown datatype, more voxels than memory (vtkNIFTIImageReader
+    aborts in std::bad_alloc), or (.nii.gz) a stream that is corrupt or
+    inflates short. Anything else is left to the reader's own messages."""
+    import gzip
+    import zlib
+
+    gz = path.lower().endswith(".gz")
+    try:
+        with (gzip.open if gz else open)(path, "rb") as f:
+            head = f.read(540)
+    except (OSError, EOFError, zlib.error):
+        return  # the reader's message tells
+    header = _nifti_header(head)
+    if header is None:
+        return
+    dim, datatype, offset, one_file = header
+    if not 1 <= dim[0] <= 7 or min(dim[1:dim[0] + 1]) < 1:
+        return  # (its message names the bad dimension)
+    if datatype not in _NIFTI_BYTES:
+        raise ValueError(f"cannot read volume {path}: NIfTI datatype {datatype} is not one VTK reads")
+    dims = dim[1:dim[0] + 1]
+    voxel_bytes = _NIFTI_BYTES[datatype] * math.prod(dims)
+    check_allocation(path, dims, voxel_bytes)
+    if not one_file or not math.isfinite(offset) or offset < 0:
+        return
+    want = int(offset) + voxel_bytes
+    if gz:
+        check_decompressed(path, path, 0, None, want, gzip_format=True)
+    elif os.path.getsize(path) < want:
+        raise ValueError(f"cannot read volume {path}: it is truncated ({os.path.getsize(path)} of {want} bytes)")
+
+
+def dicom_message(detail):
+    """vtkDICOMImageReader's messages for a folder with no image it reads, said plainly."""
+    if "No memory allocated for image data" in detail or "does not contain any DICOM images" in detail:
+        return "the folder has no DICOM image VTK can read (its files are not DICOM, or corrupt)"
+    return detail
 
 
 def check_dicom_folder(path):

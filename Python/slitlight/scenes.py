@@ -72,6 +72,8 @@ def read_volume(path):
     if not os.path.exists(path):
         raise ValueError(f"cannot read volume {path}: no such file or folder")
     lower = path.lower()
+    if not os.path.isdir(path):
+        reading.check_regular_file(path)  # (a FIFO or a device would block)
     if os.path.isdir(path):
         from vtkmodules.vtkIOImage import vtkDICOMImageReader
 
@@ -87,6 +89,7 @@ def read_volume(path):
     elif lower.endswith((".nii", ".nii.gz")):
         from vtkmodules.vtkIOImage import vtkNIFTIImageReader
 
+        reading.check_nifti(path)
         reader = vtkNIFTIImageReader()
         reader.SetFileName(path)
     else:
@@ -96,6 +99,8 @@ def read_volume(path):
         reader.Update()
     image = reader.GetOutput()
     detail = reading.best_error(messages) or reading.voxel_problem(image)
+    if detail and os.path.isdir(path):
+        detail = reading.dicom_message(detail)
     if detail:
         raise ValueError(f"cannot read volume {path}: {detail}")
     for message in reading.warnings_of(messages):
@@ -160,7 +165,7 @@ def look_at_volume(ren, image, azimuth=0.0, elevation=0.0, up=(0.0, 0.0, 1.0), f
     """
     b = image.GetBounds()
     centre = [(b[0] + b[1]) / 2, (b[2] + b[3]) / 2, (b[4] + b[5]) / 2]
-    radius = 0.5 * math.sqrt((b[1] - b[0]) ** 2 + (b[3] - b[2]) ** 2 + (b[5] - b[4]) ** 2)
+    radius = 0.5 * math.hypot(b[1] - b[0], b[3] - b[2], b[5] - b[4])  # (no overflow at 1e200)
     cam = ren.GetActiveCamera()
     cam.SetFocalPoint(*centre)
     cam.SetPosition(centre[0], centre[1] - 4 * radius, centre[2])
@@ -253,9 +258,9 @@ def to_rgb8(rgba):
     return np.clip(np.rint(np.clip(rgba[..., :3], 0.0, 1.0) * 255.0), 0, 255).astype(np.uint8)
 
 
-def write_png(rgba, path):
-    """Writes a (height, width, 4) float image as an 8-bit RGB PNG, row 0 at the bottom."""
-    from vtkmodules.util.numpy_support import numpy_to_vtk
+def png_bytes(rgba):
+    """A (height, width, 4) float image as the bytes of an 8-bit RGB PNG, row 0 at the bottom."""
+    from vtkmodules.util.numpy_support import numpy_to_vtk, vtk_to_numpy
     from vtkmodules.vtkCommonDataModel import vtkImageData
     from vtkmodules.vtkIOImage import vtkPNGWriter
 
@@ -266,9 +271,35 @@ def write_png(rgba, path):
     arr = numpy_to_vtk(rgb.reshape(-1, 3), deep=1)
     img.GetPointData().SetScalars(arr)
     writer = vtkPNGWriter()
-    writer.SetFileName(path)
+    writer.WriteToMemoryOn()
     writer.SetInputData(img)
     writer.Write()
+    return vtk_to_numpy(writer.GetResult()).tobytes()
+
+
+def write_file(path, data):
+    """Writes data to the regular file path (created or emptied); OSError
+    with the system's reason otherwise. Opened without blocking, so that a
+    FIFO there fails instead of hanging until something reads it."""
+    import stat
+
+    fd = os.open(path, os.O_WRONLY | os.O_CREAT | os.O_NONBLOCK | os.O_NOCTTY, 0o666)
+    try:
+        if not stat.S_ISREG(os.fstat(fd).st_mode):
+            raise OSError(0, "not a regular file")
+        os.ftruncate(fd, 0)
+        view = memoryview(data)
+        while view:
+            view = view[os.write(fd, view):]
+    finally:
+        os.close(fd)
+
+
+def write_png(rgba, path):
+    """Writes a (height, width, 4) float image as an 8-bit RGB PNG, row 0 at
+    the bottom (write_file: the system's reason when it cannot; VTK's
+    writer blamed every failure on disk space)."""
+    write_file(path, png_bytes(rgba))
     return path
 
 

@@ -175,3 +175,120 @@ def test_caught_messages_sorts_an_objects_messages_and_lets_go_of_it(capfd):
     assert reading.warnings_of(messages) == ["careful"]
     assert not obj.HasObserver(vtkCommand.ErrorEvent) and not obj.HasObserver(vtkCommand.WarningEvent)
     assert capfd.readouterr() == ("", "")
+
+
+# --- hostile headers and files (issue 14) -------------------------------------
+
+
+def local_mha(path, header, data=b"\0" * 64):
+    path.write_bytes(("ObjectType = Image\n" + header + "ElementDataFile = LOCAL\n").encode() + data)
+    return path
+
+
+@pytest.mark.parametrize("header, expected", [
+    ("NDims = 3\nDimSize = -5 4 4\nElementType = MET_UCHAR\n", "not 3 positive sizes"),  # (abort)
+    ("NDims = 3\nDimSize = 4 4\nElementType = MET_UCHAR\n", "not 3 positive sizes"),
+    ("NDims = 9\nDimSize = 2 2 2 2 2 2 2 2 2\nElementType = MET_UCHAR\n", "1 to 3 dimensions"),  # (abort)
+    ("NDims = -3\nDimSize = 2 2 2\nElementType = MET_UCHAR\n", "1 to 3 dimensions"),  # (hang)
+    ("NDims = 3\nDimSize = 100000 100000 100000\nElementType = MET_UCHAR\nCompressedData = True\n"
+     "CompressedDataSize = 64\n", "memory available"),  # (abort in std::bad_alloc)
+], ids=["negative DimSize", "too few sizes", "NDims 9", "NDims -3", "compressed 10^15 voxels"])
+def test_metaimage_header_the_reader_aborts_or_hangs_on(tmp_path, quiet, header, expected):
+    assert expected in read_error(local_mha(tmp_path / "v.mha", header))
+
+
+@pytest.mark.parametrize("damage", ["corrupt", "short stream"])
+def test_compressed_metaimage_that_inflates_wrong(tmp_path, quiet, damage):
+    # (rendered from garbage or zeros before)
+    import zlib
+
+    raw = voxels().tobytes()
+    if damage == "corrupt":
+        packed = bytearray(zlib.compress(raw))
+        for i in range(8, len(packed) - 4, 3):
+            packed[i] ^= 0x5A
+    else:
+        packed = zlib.compress(raw[: len(raw) // 4])  # a whole stream of a quarter of the voxels
+    header = (f"NDims = 3\nDimSize = {' '.join(map(str, DIMS))}\nElementType = MET_USHORT\n"
+              f"CompressedData = True\nCompressedDataSize = {len(packed)}\n")
+    message = read_error(local_mha(tmp_path / "v.mha", header, bytes(packed)))
+    assert "compressed data in v.mha" in message and ("corrupt" in message or "inflates to" in message), message
+
+
+@pytest.mark.parametrize("kind", ["fifo", "folder", "device"])
+def test_data_file_that_is_no_regular_file(tmp_path, quiet, kind):
+    name = {"fifo": "v.raw", "folder": "sub", "device": "/dev/zero"}[kind]
+    if kind == "fifo":
+        os.mkfifo(tmp_path / name)
+    elif kind == "folder":
+        (tmp_path / name).mkdir()
+    header = tmp_path / "v.mhd"
+    header.write_text(f"ObjectType = Image\nNDims = 3\nDimSize = 4 4 4\nElementType = MET_UCHAR\n"
+                      f"ElementDataFile = {name}\n")
+    assert "not a regular file" in read_error(header)
+
+
+def test_input_that_is_no_regular_file(tmp_path, quiet):
+    # A FIFO blocked the reader for ever; /dev/zero as a volume
+    os.mkfifo(tmp_path / "v.mha")
+    assert "is a FIFO, not a regular file" in read_error(tmp_path / "v.mha")
+    os.symlink("/dev/zero", tmp_path / "z.nii")
+    assert "character device" in read_error(tmp_path / "z.nii")
+
+
+def nifti_header(dims, datatype=16, bitpix=32, vox_offset=352.0):
+    import struct
+
+    h = bytearray(348)
+    struct.pack_into("<i", h, 0, 348)
+    struct.pack_into("<8h", h, 40, len(dims), *dims, *([1] * (7 - len(dims))))
+    struct.pack_into("<hh", h, 70, datatype, bitpix)
+    struct.pack_into("<8f", h, 76, 1, 1, 1, 1, 1, 1, 1, 1)
+    struct.pack_into("<f", h, 108, vox_offset)
+    h[344:348] = b"n+1\0"
+    return bytes(h) + b"\0" * 4
+
+
+@pytest.mark.parametrize("gz", [False, True], ids=["nii", "nii.gz"])
+def test_nifti_header_claiming_32767_cubed_over_4_kib(tmp_path, quiet, gz):
+    # (vtkNIFTIImageReader aborted in std::bad_alloc)
+    import gzip
+
+    data = nifti_header((32767, 32767, 32767)) + b"\0" * 4096
+    path = tmp_path / ("v.nii.gz" if gz else "v.nii")
+    path.write_bytes(gzip.compress(data) if gz else data)
+    assert "32767 x 32767 x 32767 voxels" in read_error(path)
+
+
+def test_nifti_with_an_unknown_datatype_or_truncated(tmp_path, quiet):
+    import gzip
+
+    (tmp_path / "t.nii").write_bytes(nifti_header((8, 8, 8), datatype=999) + b"\0" * 2048)
+    assert "datatype 999" in read_error(tmp_path / "t.nii")
+    body = nifti_header((8, 8, 8)) + np.random.RandomState(0).bytes(2048)  # (incompressible)
+    packed = gzip.compress(body)
+    (tmp_path / "c.nii.gz").write_bytes(packed[: len(packed) // 2])
+    assert "inflates to" in read_error(tmp_path / "c.nii.gz")
+
+
+def test_corrupt_dicom_folder_says_so(tmp_path, quiet):
+    # ("No memory allocated for image data!" before)
+    folder = tmp_path / "dcm"
+    folder.mkdir()
+    for i in range(3):
+        (folder / f"im{i}.dcm").write_bytes(b"\0" * 128 + b"DICM" + bytes(range(256)) * 2)
+    message = read_error(folder)
+    assert "no DICOM image VTK can read" in message, message
+
+
+def test_available_memory_follows_the_address_space_limit():
+    import resource
+    import subprocess
+    import sys
+
+    code = ("import resource; from slitlight import reading; "
+            "resource.setrlimit(resource.RLIMIT_AS, (3 << 30, 3 << 30)); print(reading.available_memory())")
+    out = subprocess.run([sys.executable, "-c", code], capture_output=True, text=True, env=dict(os.environ))
+    assert out.returncode == 0, out.stderr
+    assert 0 < float(out.stdout) < 3 << 30
+    assert reading.available_memory() > 1 << 20
