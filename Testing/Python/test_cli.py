@@ -324,7 +324,7 @@ def test_header_that_claims_far_more_voxels_than_the_file_holds(tmp_path):
                                       "ElementType = MET_USHORT\nElementDataFile = v.raw\n")
     result = run_cli("render", tmp_path / "big.mhd", "-o", tmp_path / "x.png", timeout=60)
     line = assert_one_error_line(result)
-    assert "truncated" in line and "v.raw" in line, line
+    assert "100000 x 100000 x 100000 voxels" in line and "memory available" in line, line
     assert not (tmp_path / "x.png").exists()
 
 
@@ -428,3 +428,51 @@ def test_inf_voxels_use_the_finite_range_and_windows_may_be_negative(tmp_path):
     negative = render(tmp_path, "n.png", str(path), "--window", "-50", "-35")
     assert (negative.max(axis=2) > 3).mean() > 0.05
     assert np.abs(negative - finite).max() > 20  # (the window moved what is opaque)
+
+
+# --- hostile input and output paths (issue 14) -----------------------------
+
+
+def test_output_that_is_a_fifo_or_a_device_is_refused_before_rendering(tmp_path):
+    # (a FIFO hung the command; /dev/null said "nothing was written" after rendering)
+    os.mkfifo(tmp_path / "out.png")
+    for out in (tmp_path / "out.png", "/dev/null"):
+        line = assert_one_error_line(run_cli("render", "--size", "16", "16", "-o", out, timeout=60))
+        assert "not a regular file" in line, line
+
+
+def test_unwritable_output_gives_the_systems_reason(tmp_path):
+    # ("Ran out of disk space; deleting file(s) already written" before)
+    line = assert_one_error_line(run_cli("render", "--size", "16", "16", "-o", "/proc/x.png"))
+    assert "No such file or directory" in line or "ermission denied" in line, line
+    assert "disk space" not in line
+
+
+def test_input_fifo_is_refused(tmp_path):
+    os.mkfifo(tmp_path / "v.mha")
+    line = assert_one_error_line(run_cli("render", tmp_path / "v.mha", "-o", tmp_path / "x.png", timeout=60))
+    assert "FIFO" in line
+
+
+def test_several_components_need_component(tmp_path):
+    # (the mapper's message asked for component weights the command line has no option for)
+    from vtkmodules.util.numpy_support import numpy_to_vtk
+    from vtkmodules.vtkCommonDataModel import vtkImageData
+    from vtkmodules.vtkIOImage import vtkMetaImageWriter
+
+    z, y, x = np.mgrid[0:16, 0:16, 0:16]
+    ball = np.clip(8.0 - np.sqrt((x - 7.5) ** 2 + (y - 7.5) ** 2 + (z - 7.5) ** 2), 0, 8).astype(np.float32)
+    img = vtkImageData()
+    img.SetDimensions(16, 16, 16)
+    img.GetPointData().SetScalars(numpy_to_vtk(np.stack([ball * 0, ball, ball * 0, ball * 0], -1).reshape(-1, 4),
+                                               deep=1))
+    w = vtkMetaImageWriter()
+    w.SetFileName(str(tmp_path / "four.mhd"))
+    w.SetCompression(False)
+    w.SetInputData(img)
+    w.Write()
+    line = assert_one_error_line(run_cli("render", tmp_path / "four.mhd", "-o", tmp_path / "x.png"))
+    assert "4 components per voxel" in line and "--component 0..3" in line, line
+    assert (render(tmp_path, "c1.png", tmp_path / "four.mhd", "--component", "1").max(axis=2) > 10).mean() > 0.1
+    line = assert_one_error_line(run_cli("render", tmp_path / "four.mhd", "--component", "4", "-o", tmp_path / "x.png"))
+    assert "--component 0..3" in line, line
