@@ -130,8 +130,15 @@ std::string UpdateSource(vtkAlgorithm* source, int port)
     " Fix its input (a file name, a file that reads) and render again.";
 }
 
-std::string RendererSizeProblem(vtkRenderer* ren)
+std::string RendererSizeProblem(vtkRenderer* ren, int width, int height)
 {
+  const double* v = ren->GetViewport();
+  const bool viewport = Finite(v, 4) && v[0] < v[2] && v[1] < v[3] && v[0] >= 0.0 && v[1] >= 0.0 &&
+    v[2] <= 1.0 && v[3] <= 1.0;
+  if (width >= 1 && height >= 1 && viewport)
+  {
+    return "";
+  }
   vtkRenderWindow* win = ren->GetRenderWindow();
   if (!win)
   {
@@ -143,11 +150,10 @@ std::string RendererSizeProblem(vtkRenderer* ren)
   {
     return "The renderer has no size: set the render window's size.";
   }
-  const double* v = ren->GetViewport();
   std::ostringstream s;
   s << "The renderer's viewport (" << v[0] << ", " << v[1] << ", " << v[2] << ", " << v[3]
     << ") covers no pixel of its " << size[0] << " x " << size[1]
-    << " window: give it a width and height within [0, 1] (vtkRenderer::SetViewport).";
+    << " window or leaves it: give xmin < xmax and ymin < ymax within [0, 1] (vtkRenderer::SetViewport).";
   return s.str();
 }
 

@@ -29,8 +29,9 @@ constexpr double kMaxCameraDiagonals = 1e12;
 /// Updates output `port` of the input's source; its failure (it returned
 /// failure or reported an error, which is caught, not printed), or "".
 std::string UpdateSource(vtkAlgorithm* source, int port);
-/// Why the renderer has no pixels (no window, a zero window, a bad viewport).
-std::string RendererSizeProblem(vtkRenderer* ren);
+/// Why the renderer's width x height pixels cannot be rendered (no window,
+/// a zero window, a viewport that is not finite or not within [0, 1]), or "".
+std::string RendererSizeProblem(vtkRenderer* ren, int width, int height);
 /// A sample index -> world matrix (row-major 4x4) that cannot be rendered:
 /// non-finite, a zero, tiny or huge spacing, singular, or far from the origin.
 std::string IndexToWorldProblem(const double m[16], const int dims[3]);

@@ -410,9 +410,10 @@ bool vtkSlitLightVolumeMapper::CheckInput(FrameState& f)
   const int* renSize = f.ren->GetVTKWindow() ? f.ren->GetSize() : nullptr;
   f.width = renSize ? renSize[0] : 0;
   f.height = renSize ? renSize[1] : 0;
-  if (f.width < 1 || f.height < 1)
+  const std::string sizeProblem = slitlight::RendererSizeProblem(f.ren, f.width, f.height);
+  if (!sizeProblem.empty())
   {
-    vtkErrorMacro(<< slitlight::RendererSizeProblem(f.ren));
+    vtkErrorMacro(<< sizeProblem);
     return false;
   }
   // The property's functions and material: the selected independent

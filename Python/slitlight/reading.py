@@ -282,7 +282,12 @@ def _metaimage_shape(path, fields):
     if len(dims) != ndims or min(dims) < 1 or channels < 1:
         raise ValueError(f"cannot read volume {path}: DimSize = {fields['DimSize']} is not {ndims} positive "
                          f"sizes, or ElementNumberOfChannels = {channels} is not positive")
-    size = _ELEMENT_BYTES.get(fields.get("ElementType", ""))
+    etype = fields.get("ElementType", "")
+    if etype not in _ELEMENT_BYTES and etype not in ("MET_LONG", "MET_ULONG"):
+        # (MET_FLOAT_ARRAY and the like crash vtkMetaImageReader)
+        raise ValueError(f"cannot read volume {path}: ElementType = {etype} is not one vtkMetaImageReader reads "
+                         f"({', '.join(_ELEMENT_BYTES)})")
+    size = _ELEMENT_BYTES.get(etype)
     return (dims, size * channels * math.prod(dims)) if size else None
 
 
@@ -380,8 +385,11 @@ def check_nifti(path):
     if header is None:
         return
     dim, datatype, offset, one_file = header
-    if not 1 <= dim[0] <= 7 or min(dim[1:dim[0] + 1]) < 1:
-        return  # (its message names the bad dimension)
+    if not 1 <= dim[0] <= 7:
+        return  # (its message tells)
+    if min(dim[1:dim[0] + 1]) < 1:  # (zero: vtkNIFTIImageReader hung on a .nii.gz)
+        raise ValueError(f"cannot read volume {path}: its NIfTI dimensions {list(dim[1:dim[0] + 1])} "
+                         "are not all positive")
     if datatype not in _NIFTI_BYTES:
         raise ValueError(f"cannot read volume {path}: NIfTI datatype {datatype} is not one VTK reads")
     dims = dim[1:dim[0] + 1]

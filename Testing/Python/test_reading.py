@@ -192,7 +192,8 @@ def local_mha(path, header, data=b"\0" * 64):
     ("NDims = -3\nDimSize = 2 2 2\nElementType = MET_UCHAR\n", "1 to 3 dimensions"),  # (hang)
     ("NDims = 3\nDimSize = 100000 100000 100000\nElementType = MET_UCHAR\nCompressedData = True\n"
      "CompressedDataSize = 64\n", "memory available"),  # (abort in std::bad_alloc)
-], ids=["negative DimSize", "too few sizes", "NDims 9", "NDims -3", "compressed 10^15 voxels"])
+    ("NDims = 3\nDimSize = 4 4 4\nElementType = MET_FLOAT_ARRAY\n", "not one vtkMetaImageReader reads"),  # (crash)
+], ids=["negative DimSize", "too few sizes", "NDims 9", "NDims -3", "compressed 10^15 voxels", "MET_FLOAT_ARRAY"])
 def test_metaimage_header_the_reader_aborts_or_hangs_on(tmp_path, quiet, header, expected):
     assert expected in read_error(local_mha(tmp_path / "v.mha", header))
 
@@ -265,6 +266,8 @@ def test_nifti_with_an_unknown_datatype_or_truncated(tmp_path, quiet):
 
     (tmp_path / "t.nii").write_bytes(nifti_header((8, 8, 8), datatype=999) + b"\0" * 2048)
     assert "datatype 999" in read_error(tmp_path / "t.nii")
+    (tmp_path / "z.nii.gz").write_bytes(gzip.compress(nifti_header((0, 0, 20000)) + b"\0" * 64))
+    assert "not all positive" in read_error(tmp_path / "z.nii.gz")  # (the reader hung)
     body = nifti_header((8, 8, 8)) + np.random.RandomState(0).bytes(2048)  # (incompressible)
     packed = gzip.compress(body)
     (tmp_path / "c.nii.gz").write_bytes(packed[: len(packed) // 2])
