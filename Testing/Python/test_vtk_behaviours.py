@@ -77,6 +77,10 @@ def new_mapper(kind, sample_distance):
     if kind == "ours":
         m = scenes.vtkSlitLightVolumeMapper()
         m.SetShadows(0)
+        # VTK's image per pixel: the default slice planes resample it (one
+        # column per voxel), farther from FP than the GPU is on these small
+        # volumes seen large (up to 5.5 vs 4.1 RMS).
+        m.SetPlaneSamplingToPixels()
     elif kind == "fp":
         from vtkmodules.vtkRenderingVolume import vtkFixedPointVolumeRayCastMapper
 
@@ -369,8 +373,7 @@ SCALE = ("vtkVolume scale: our opacity is per world unit, FP's and the GPU's per
     ("origin-position", False), ("mirror", False), ("rotate", True), ("user-matrix", True),
     pytest.param("rotate", False, marks=pytest.mark.xfail(
         strict=True, raises=AssertionError, reason=RESLICED.format(7.9, 7.4, "8.9 vs 7.1"))),
-    pytest.param("user-matrix", False, marks=pytest.mark.xfail(
-        strict=True, raises=AssertionError, reason=RESLICED.format(8.4, 7.7, "9.3 vs 7.3"))),
+    ("user-matrix", False),  # (resliced before ResliceObliqueViews became off: RMS 8.4 vs the GPU's 7.7)
     pytest.param("scale", False, marks=pytest.mark.xfail(strict=True, raises=AssertionError, reason=SCALE))])
 def test_volume_matrix(how, shade):
     # TestGPURayCastVolumeRotation, TestGPURayCastOrientedVolume, TestGPURayCastVolumeScale,
@@ -494,8 +497,7 @@ FILLED_RESLICED = ("data filling its box, seen out of the slice planes (resliced
                    "as staircases (RMS 6.5 vs the GPU's 5.4; 1347 pixels off FP by > 30 levels, the GPU's 808)")
 
 
-@pytest.mark.parametrize("elevation", [0.0, pytest.param(20.0, marks=pytest.mark.xfail(
-    strict=True, raises=AssertionError, reason=FILLED_RESLICED))])
+@pytest.mark.parametrize("elevation", [0.0, 20.0])  # 20: tilted planes in place (resliced: FILLED_RESLICED)
 def test_data_filling_its_bounds(elevation):
     # TestGPUVolumeRayCastMapper, TestGPURayCastClipping, TestGPURayCastVolumeUpdate (vtkRTAnalyticSource)
     image = filled()
@@ -708,11 +710,25 @@ def _component_prop(n, independent):
     return p
 
 
-@pytest.mark.xfail(strict=True, raises=AssertionError, reason="several independent components " + NOT_YET)
-@pytest.mark.parametrize("n", [2, 3])
-def test_independent_components_with_weights(n):
-    # TestGPURayCastTwo/ThreeComponentsIndependent, TestGPURayCastIndependentComponent.py
-    check(simple(components(n), _component_prop(n, True)))
+@pytest.mark.parametrize("n, shade", [(2, False), (3, False), (4, False), (2, True), (3, True)])
+def test_independent_components_with_weights(n, shade):
+    # TestGPURayCastTwo/ThreeComponentsIndependent, TestGPURayCastIndependentComponent.py,
+    # TestFixedPointRayCasterNearest's independent rows: each component through its own
+    # functions, weight and (shaded) material, combined as FP (the GPU mapper combines
+    # otherwise: RMS 17-161 to FP here, ours 6-18).
+    p = _component_prop(n, True)
+    if shade:
+        for c, (ambient, diffuse, specular, power) in enumerate(
+                [(0.1, 0.9, 0.3, 20.0), (0.3, 0.6, 0.0, 10.0), (0.2, 0.7, 0.6, 40.0)][:n]):
+            p.SetShade(c, 1)
+            p.SetAmbient(c, ambient)
+            p.SetDiffuse(c, diffuse)
+            p.SetSpecular(c, specular)
+            p.SetSpecularPower(c, power)
+    r = check(simple(components(n), p))
+    # a stated bound, as the GPU's distance is lax here (measured 6.3, 7.9, 17.6; 7.9, 11.2)
+    assert r["rms_ours"] <= {(2, False): 7.5, (3, False): 9.5, (4, False): 21.0, (2, True): 9.5,
+                             (3, True): 13.5}[(n, shade)], r
 
 
 def fp_drops_blocks(imgs):
