@@ -1,46 +1,78 @@
 #include "SlitLightReslice.h"
 
-#include "vtkFloatArray.h"
-#include "vtkImageData.h"
-#include "vtkImageReslice.h"
 #include "vtkMatrix4x4.h"
 #include "vtkNew.h"
-#include "vtkPointData.h"
 
 #include <algorithm>
 #include <cmath>
 
 namespace
 {
-/// `components` floats a voxel on a grid of dims resliced along axes
-/// (output index -> input index) onto outDims voxels: linear, outside 0.
+/// Where output index o lands in the input (index units), one axis.
+struct Axis
+{
+  double base, perX; // at o = (0, j, k), and per output x
+};
+
+/// `components` floats a voxel on a grid of dims resampled along axes
+/// (output index -> input index) onto outDims voxels, written straight into
+/// out (no second copy of the resliced grid: the old one is freed first).
+/// Trilinear; as vtkImageReslice's border, a point within half a voxel
+/// outside the grid takes the nearest face's value, and beyond it is 0.
 void ResliceField(const float* data, int components, const int dims[3], vtkMatrix4x4* axes,
   const int outDims[3], int threads, std::vector<float>& out)
 {
-  vtkNew<vtkImageData> in;
-  in->SetDimensions(dims);
-  vtkNew<vtkFloatArray> d;
-  d->SetNumberOfComponents(components);
-  // Borrowed, not copied (save = 1: the array never frees or writes it).
-  d->SetArray(const_cast<float*>(data),
-    static_cast<vtkIdType>(dims[0]) * dims[1] * dims[2] * components, 1);
-  in->GetPointData()->SetScalars(d);
-  vtkNew<vtkImageReslice> reslice;
-  reslice->SetInputData(in);
-  reslice->SetResliceAxes(axes);
-  reslice->SetOutputSpacing(1.0, 1.0, 1.0);
-  reslice->SetOutputOrigin(0.0, 0.0, 0.0);
-  reslice->SetOutputExtent(0, outDims[0] - 1, 0, outDims[1] - 1, 0, outDims[2] - 1);
-  reslice->SetInterpolationModeToLinear();
-  reslice->SetBackgroundLevel(0.0);
-  if (threads > 0)
-  {
-    reslice->SetNumberOfThreads(threads);
-  }
-  reslice->Update();
-  vtkDataArray* result = reslice->GetOutput()->GetPointData()->GetScalars();
-  const float* op = static_cast<const float*>(result->GetVoidPointer(0));
-  out.assign(op, op + result->GetNumberOfTuples() * components);
+  std::vector<float>().swap(out);
+  const std::ptrdiff_t nx = outDims[0], ny = outDims[1], nz = outDims[2];
+  out.assign(static_cast<size_t>(nx * ny * nz * components), 0.0f);
+  const std::ptrdiff_t sx = components, sy = sx * dims[0], sz = sy * dims[1];
+  slitlight::ParallelFor(threads, 0, nz, 1, [&](vtkIdType kb, vtkIdType ke) {
+    for (std::ptrdiff_t k = kb; k < ke; ++k)
+    {
+      for (std::ptrdiff_t j = 0; j < ny; ++j)
+      {
+        Axis a[3];
+        for (int r = 0; r < 3; ++r)
+        {
+          a[r] = { axes->GetElement(r, 1) * j + axes->GetElement(r, 2) * k + axes->GetElement(r, 3),
+            axes->GetElement(r, 0) };
+        }
+        float* row = out.data() + components * (k * ny + j) * nx;
+        for (std::ptrdiff_t i = 0; i < nx; ++i)
+        {
+          double q[3];
+          std::ptrdiff_t at = 0;
+          float w[3];
+          std::ptrdiff_t step[3];
+          bool inside = true;
+          for (int r = 0; r < 3 && inside; ++r)
+          {
+            q[r] = a[r].base + a[r].perX * i;
+            const double last = dims[r] - 1;
+            inside = q[r] >= -0.5 && q[r] <= last + 0.5;
+            const double c = std::min(std::max(q[r], 0.0), last);
+            const std::ptrdiff_t n = std::min(static_cast<std::ptrdiff_t>(c), std::max<std::ptrdiff_t>(dims[r] - 2, 0));
+            w[r] = static_cast<float>(c - n);
+            step[r] = dims[r] > 1 ? (r == 0 ? sx : r == 1 ? sy : sz) : 0;
+            at += n * (r == 0 ? sx : r == 1 ? sy : sz);
+          }
+          if (!inside)
+          {
+            continue;
+          }
+          for (int c = 0; c < components; ++c)
+          {
+            const float* p = data + at + c;
+            auto lerp = [](float u, float v, float t) { return u + (v - u) * t; };
+            const float x00 = lerp(p[0], p[step[0]], w[0]), x10 = lerp(p[step[1]], p[step[1] + step[0]], w[0]);
+            const float x01 = lerp(p[step[2]], p[step[2] + step[0]], w[0]);
+            const float x11 = lerp(p[step[2] + step[1]], p[step[2] + step[1] + step[0]], w[0]);
+            row[components * i + c] = lerp(lerp(x00, x10, w[1]), lerp(x01, x11, w[1]), w[2]);
+          }
+        }
+      }
+    }
+  });
 }
 }
 

@@ -951,6 +951,7 @@ bool vtkSlitLightVolumeMapper::UpdateReslice(FrameState& f)
     return true;
   }
   double voxels = 0.0;
+  impl.reslicedFrom = 0; // (the old grid is freed before the new one is made: never two alive)
   if (!slitlight::Reslice(frame, f.minSpacing, this->NumberOfThreads, kMaxReslicedVoxels(impl.source),
         impl.source, impl.resliced, voxels))
   {
