@@ -14,6 +14,7 @@ option(SLITLIGHT_WRAP_PYTHON "Build the Python wrapping (slitlight package)" ON)
 option(SLITLIGHT_BUILD_TESTING "Build the tests" ON)
 option(SLITLIGHT_BUILD_EXAMPLES "Build the C++ examples" ON)
 option(SLITLIGHT_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(SLITLIGHT_PARAVIEW_PLUGIN "Build the ParaView plugin (ParaView/) against ParaView's own VTK (tools/paraview.sh)" OFF)
 option(SLITLIGHT_NATIVE "Optimise for the local processor (-march=native); off for portable builds" OFF)
 
 if (SLITLIGHT_SANITIZE)
@@ -24,6 +25,12 @@ if (SLITLIGHT_NATIVE)
   add_compile_options(-march=native)
 endif ()
 
+if (SLITLIGHT_PARAVIEW_PLUGIN)
+  # Python first: ParaView's config needs it found. RemotingViews, not the
+  # default components, so that Qt's CMake files are not required.
+  find_package(Python3 REQUIRED COMPONENTS Interpreter Development)
+  find_package(ParaView REQUIRED COMPONENTS RemotingViews)
+endif ()
 find_package(VTK 9.1 REQUIRED COMPONENTS
   CommonCore CommonDataModel CommonExecutionModel CommonMath CommonTransforms
   ImagingCore RenderingCore RenderingVolume RenderingOpenGL2 RenderingVolumeOpenGL2
@@ -60,6 +67,10 @@ if (SLITLIGHT_WRAP_PYTHON)
   add_subdirectory(Python)
 endif ()
 
+if (SLITLIGHT_PARAVIEW_PLUGIN)
+  enable_testing()
+  add_subdirectory(ParaView)
+endif ()
 if (SLITLIGHT_BUILD_TESTING)
   enable_testing()
   add_subdirectory(Testing)
