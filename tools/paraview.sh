@@ -14,10 +14,15 @@
 #      ParaView's vtkmodules hides the system's. Nothing outside that
 #      namespace sees it.
 #
-# Usage: bash tools/paraview.sh [ctest arguments]     (as root, or with sudo)
+# Usage (as root, or with sudo):
+#   bash tools/paraview.sh [ctest arguments]   set up, build, run the plugin's tests
+#   bash tools/paraview.sh --run CMD [ARGS]    set up, build, then run CMD in that
+#       environment with the plugin on PV_PLUGIN_PATH, under Xvfb when there is
+#       no DISPLAY (e.g. --run pvbatch script.py; --run paraview for the GUI)
 # Environment:
 #   SLITLIGHT_PARAVIEW_CACHE      where the packages go (/var/cache/slitlight-paraview)
 #   SLITLIGHT_PARAVIEW_BUILD_DIR  the build directory (<repo>/build-paraview)
+#   SLITLIGHT_PARAVIEW_CMAKE_ARGS more arguments for its configure
 #   SLITLIGHT_PARAVIEW_OPTIONAL=1 exit 0 with a message when ParaView cannot be
 #                                 had (no apt, no root, packages not downloadable):
 #                                 tools/test.sh sets it.
@@ -48,9 +53,17 @@ if [ "${1:-}" = "--inside-namespace" ]; then
   cmake -S "$here" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release \
     -DPython3_EXECUTABLE=/usr/bin/python3 -DParaView_DIR="$pvcmake" -DVTK_DIR="$pvcmake/vtk" \
     -DSLITLIGHT_PARAVIEW_PLUGIN=ON -DSLITLIGHT_BUILD_TESTING=OFF -DSLITLIGHT_BUILD_EXAMPLES=OFF \
-    ${SLITLIGHT_CMAKE_ARGS:-} >"$build.configure.log" 2>&1 \
+    ${SLITLIGHT_PARAVIEW_CMAKE_ARGS:-} >"$build.configure.log" 2>&1 \
     || { cat "$build.configure.log" >&2; exit 1; }
   cmake --build "$build" -- -j"$(nproc)" >&2
+  if [ "${1:-}" = "--run" ]; then
+    shift
+    export PV_PLUGIN_PATH="$build/lib/paraview-plugins/SlitLightPlugin"
+    export PYTHONPATH="$build/lib/python3/dist-packages${PYTHONPATH:+:$PYTHONPATH}"
+    # Headless (no DISPLAY): under Xvfb, as the tests.
+    [ -n "${DISPLAY:-}" ] || set -- xvfb-run -a -s "-screen 0 1280x1024x24 -noreset" "$@"
+    exec "$@"
+  fi
   cd "$build"
   # -noreset: without it a second window in one run can abort the X connection.
   exec xvfb-run -a -s "-screen 0 1280x1024x24 -noreset" \
@@ -110,5 +123,5 @@ fi
 
 # 3. Configure, build and test in a private mount namespace.
 exec $sudo_cmd env SLITLIGHT_PARAVIEW_CACHE="$cache" SLITLIGHT_PARAVIEW_BUILD_DIR="$build" \
-  SLITLIGHT_CMAKE_ARGS="${SLITLIGHT_CMAKE_ARGS:-}" \
+  SLITLIGHT_PARAVIEW_CMAKE_ARGS="${SLITLIGHT_PARAVIEW_CMAKE_ARGS:-}" \
   unshare --mount --propagation private bash "$here/tools/paraview.sh" --inside-namespace "$@"

@@ -3,7 +3,9 @@
 # under Xvfb for the tests that open a window; then, in a second build
 # directory configured with -DSLITLIGHT_SANITIZE=ON, the whole suite again
 # under AddressSanitizer and UndefinedBehaviorSanitizer, which fails on any
-# report (SLITLIGHT_SANITIZED_RUN=0 skips it).
+# report (SLITLIGHT_SANITIZED_RUN=0 skips it). Then the ParaView plugin's
+# pvbatch tests (tools/paraview.sh), skipped with a message where ParaView's
+# packages cannot be had (SLITLIGHT_PARAVIEW_RUN=0 skips them).
 set -euo pipefail
 here="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 build="${SLITLIGHT_BUILD_DIR:-$here/build}"
@@ -33,5 +35,8 @@ if [ "${SLITLIGHT_SANITIZED_RUN:-1}" != "0" ]; then
     cat "$reports"/* >&2
     status=1
   fi
+fi
+if [ "${SLITLIGHT_PARAVIEW_RUN:-1}" != "0" ]; then
+  SLITLIGHT_PARAVIEW_OPTIONAL=1 bash "$here/tools/paraview.sh" || status=$?
 fi
 exit "$status"

@@ -6,7 +6,7 @@ import sys
 
 import pytest
 
-status = pytest.main(["-q", "-p", "no:cacheprovider", "-rs"] + sys.argv[1:])
+status = pytest.main(["-q", "-s", "-p", "no:cacheprovider", "-rs"] + sys.argv[1:])
 sys.stdout.flush()
 sys.stderr.flush()
 # pvbatch's own teardown of the render windows pytest's modules still hold
