@@ -142,3 +142,21 @@ def test_brightness_beside_paraviews_volume(phantom, shade):
     print(f"brightness {tag}, light kit: Slit Light / ray cast {ratio:.3f}, / GPU {mean(ours) / mean(gpu):.3f}; "
           f"with shadows / ray cast {mean(shadowed) / mean(fp):.3f}")
     assert 0.95 < ratio < 1.05
+
+
+def test_volume_rendering_properties_shown_again(phantom):
+    """Volume's properties reach Slit Light (Shade set sets both); the
+    SlitLight... copies the GUI shows for Slit Light set it alone."""
+    with phantom_scene(phantom, shade=True) as scene:
+        d = scene.display
+        scene.render("shared_shade")
+        prop = scene.display.GetClientSideObject().GetActiveRepresentation().GetActor().GetProperty()
+        assert d.SlitLightShade == 1 and prop.GetShade() == 1
+        d.Shade = 0
+        scene.render("shared_noshade")
+        assert d.SlitLightShade == 0 and prop.GetShade() == 0
+        d.SlitLightShade = 1
+        d.SlitLightScalarOpacityUnitDistance = 8.0
+        scene.render("shared_own")
+        assert prop.GetShade() == 1 and prop.GetScalarOpacityUnitDistance() == 8.0
+        assert d.Shade == 0, "the one-way share changed Volume's own Shade"

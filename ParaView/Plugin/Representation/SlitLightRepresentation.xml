@@ -65,10 +65,20 @@
           <Exception name="Representation" />
         </ShareProperties>
         <ExposedProperties>
+          <!-- ParaView shows its "Volume Rendering" group only for the
+               representation types named "Volume" and "NVIDIA IndeX": the
+               Volume properties this mapper uses are shown again here, under
+               names of their own (SlitLight...). Not BlendMode: ParaView 5.11
+               offers Composite, Isosurface and Slice, and this mapper renders
+               the first only. ShareProperties copies
+               Volume's values into this subproxy (one way): setting Shade
+               sets both, setting SlitLightShade sets this one only. -->
           <PropertyGroup label="Slit Light">
             <Property name="Shadows" />
             <Property name="SlitLightIndex" />
             <Property name="Preset" />
+            <Property name="Shade" exposed_name="SlitLightShade" />
+            <Property name="ScalarOpacityUnitDistance" exposed_name="SlitLightScalarOpacityUnitDistance" />
             <Property name="NumberOfThreads" panel_visibility="advanced" />
             <Property name="DensityWindow" panel_visibility="advanced" />
             <Property name="ScatteringPoints" panel_visibility="advanced" />
