@@ -18,12 +18,20 @@ set(slitlight_pv_env
 file(GLOB slitlight_pv_tests RELATIVE "${CMAKE_CURRENT_SOURCE_DIR}" "test_*.py")
 foreach (t IN LISTS slitlight_pv_tests)
   get_filename_component(name "${t}" NAME_WE)
-  add_test(NAME "ParaView.${name}"
-    COMMAND "${slitlight_pvbatch}" "${CMAKE_CURRENT_SOURCE_DIR}/run_pytest.py"
-      "${CMAKE_CURRENT_SOURCE_DIR}/${t}")
+  if (name MATCHES "^test_mpi")
+    # These start mpirun themselves: Debian's Python, not an MPI process.
+    set(command "${Python3_EXECUTABLE}" -m pytest -q -s -p no:cacheprovider -rs -rx)
+  else ()
+    set(command "${slitlight_pvbatch}" "${CMAKE_CURRENT_SOURCE_DIR}/run_pytest.py")
+  endif ()
+  add_test(NAME "ParaView.${name}" COMMAND ${command} "${CMAKE_CURRENT_SOURCE_DIR}/${t}")
   set_tests_properties("ParaView.${name}" PROPERTIES
     LABELS paraview
     ENVIRONMENT "${slitlight_pv_env}"
     FAIL_REGULAR_EXPRESSION "no tests ran")
 endforeach ()
+# test_mpi reads the phantom test_plugin writes.
+if (TEST ParaView.test_mpi AND TEST ParaView.test_plugin)
+  set_tests_properties(ParaView.test_mpi PROPERTIES DEPENDS ParaView.test_plugin)
+endif ()
 set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS "${CMAKE_CURRENT_SOURCE_DIR}")

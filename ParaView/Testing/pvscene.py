@@ -4,10 +4,8 @@ mapper in a plain VTK render window (outside ParaView's views)."""
 import os
 
 import numpy as np
-from paraview import simple
-from vtkmodules.vtkIOImage import vtkPNGReader
+from paraview import servermanager, simple
 from vtkmodules.vtkIOXML import vtkXMLImageDataWriter
-from vtkmodules.util.numpy_support import vtk_to_numpy
 from vtkmodules.vtkRenderingCore import vtkLight
 
 from slitlight import scenes
@@ -18,9 +16,14 @@ _loaded = []
 
 
 def load_plugin():
-    """Loads the plugin once (its path: SLITLIGHT_PLUGIN, set by ctest)."""
+    """Loads the plugin once (its path: SLITLIGHT_PLUGIN, set by ctest), unless
+    PV_PLUGIN_PATH loaded it at start-up on every rank (as the MPI runs do)."""
     if not _loaded:
-        simple.LoadPlugin(os.environ["SLITLIGHT_PLUGIN"], remote=False, ns=globals())
+        definitions = servermanager.ProxyManager().SMProxyManager.GetProxyDefinitionManager()
+        if not definitions.HasDefinition("representations", "SlitLightRepresentation"):
+            simple.LoadPlugin(os.environ["SLITLIGHT_PLUGIN"], remote=False, ns=globals())
+        # The camera a scene sets stays: no reset at the first render.
+        simple._DisableFirstRenderCameraReset()
         _loaded.append(True)
 
 
@@ -105,15 +108,14 @@ class Scene:
 
     def render(self, name):
         """ParaView's image as (height, width, 3) uint8, row 0 at the bottom."""
-        simple.Render(self.view)
         path = os.path.join(OUTPUT, name + ".png")
+        self.render_to(path)
+        return scenes.read_png(path)
+
+    def render_to(self, path):
+        """Renders and saves ParaView's image as a PNG."""
+        simple.Render(self.view)
         simple.SaveScreenshot(path, self.view, ImageResolution=list(SIZE), TransparentBackground=0)
-        r = vtkPNGReader()
-        r.SetFileName(path)
-        r.Update()
-        out = r.GetOutput()
-        w, h, _ = out.GetDimensions()
-        return vtk_to_numpy(out.GetPointData().GetScalars()).reshape(h, w, -1)[..., :3].copy()
 
     def reference(self, image, scattering=None, **settings):
         """The same scene by the mapper in a plain VTK window: the property

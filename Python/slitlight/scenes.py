@@ -272,4 +272,17 @@ def write_png(rgba, path):
     return path
 
 
+def read_png(path):
+    """A PNG's RGB as a (height, width, 3) uint8 array, row 0 at the bottom."""
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+    from vtkmodules.vtkIOImage import vtkPNGReader
+
+    r = vtkPNGReader()
+    r.SetFileName(path)
+    r.Update()
+    out = r.GetOutput()
+    w, h, _ = out.GetDimensions()
+    return vtk_to_numpy(out.GetPointData().GetScalars()).reshape(h, w, -1)[..., :3].copy()
+
+
 vtkObject.GlobalWarningDisplayOn()

@@ -8,8 +8,6 @@ import sys
 
 import numpy as np
 import pytest
-from vtkmodules.util.numpy_support import vtk_to_numpy
-from vtkmodules.vtkIOImage import vtkPNGReader
 
 from slitlight import scenes
 
@@ -81,12 +79,7 @@ def test_cxx_example_renders_frames_and_exits(which):
 
 
 def read_png(path):
-    r = vtkPNGReader()
-    r.SetFileName(path)
-    r.Update()
-    out = r.GetOutput()
-    w, h, _ = out.GetDimensions()
-    return vtk_to_numpy(out.GetPointData().GetScalars()).reshape(h, w, -1)[..., :3].astype(float)
+    return scenes.read_png(path).astype(float)
 
 
 def offscreen(tmp_path, light_x):

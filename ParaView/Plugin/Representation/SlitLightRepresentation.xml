@@ -52,6 +52,18 @@
         <Documentation>The paper's scattering function f_s as (scalar, value)
         pairs; none (the default): no explicit f_s.</Documentation>
       </DoubleVectorProperty>
+      <IntVectorProperty name="SplitMode" label="Distributed Split" command="SetSplitMode"
+        number_of_elements="1" default_values="2">
+        <EnumerationDomain name="enum">
+          <Entry text="X Slabs" value="0" />
+          <Entry text="Y Slabs" value="1" />
+          <Entry text="Z Slabs" value="2" />
+          <Entry text="Blocks" value="3" />
+        </EnumerationDomain>
+        <Documentation>How the data is split between ranks (MPI): slabs across
+        the axis along the camera's view-up keep every light ray inside one rank's
+        piece; Blocks is ParaView's default split.</Documentation>
+      </IntVectorProperty>
     </RepresentationProxy>
 
     <Extension name="UniformGridRepresentation">
@@ -81,6 +93,7 @@
             <Property name="ScalarOpacityUnitDistance" exposed_name="SlitLightScalarOpacityUnitDistance" />
             <Property name="NumberOfThreads" panel_visibility="advanced" />
             <Property name="DensityWindow" panel_visibility="advanced" />
+            <Property name="SplitMode" panel_visibility="advanced" />
             <Property name="ScatteringPoints" panel_visibility="advanced" />
             <Hints>
               <PropertyWidgetDecorator type="GenericDecorator" mode="visibility"

@@ -1,5 +1,9 @@
 #include "vtkSlitLightRepresentation.h"
 
+#include "vtkExtentTranslator.h"
+#include "vtkInformation.h"
+#include "vtkInformationIntegerRequestKey.h"
+#include "vtkInformationVector.h"
 #include "vtkObjectFactory.h"
 #include "vtkPiecewiseFunction.h"
 #include "vtkSlitLightVolumeMapper.h"
@@ -96,8 +100,25 @@ void vtkSlitLightRepresentation::UpdateMapperParameters()
   this->Superclass::UpdateMapperParameters();
 }
 
+int vtkSlitLightRepresentation::RequestUpdateExtent(
+  vtkInformation* request, vtkInformationVector** inputVector, vtkInformationVector* outputVector)
+{
+  if (!this->Superclass::RequestUpdateExtent(request, inputVector, outputVector))
+  {
+    return 0;
+  }
+  // The input's output information: its executive splits the requested
+  // piece into an extent with this mode (vtkStreamingDemandDrivenPipeline).
+  for (int i = 0; i < inputVector[0]->GetNumberOfInformationObjects(); ++i)
+  {
+    inputVector[0]->GetInformationObject(i)->Set(vtkExtentTranslator::UPDATE_SPLIT_MODE(), this->SplitMode);
+  }
+  return 1;
+}
+
 void vtkSlitLightRepresentation::PrintSelf(ostream& os, vtkIndent indent)
 {
   this->Superclass::PrintSelf(os, indent);
+  os << indent << "SplitMode: " << this->SplitMode << "\n";
   os << indent << "ScatteringPoints: " << this->ScatteringPoints.size() / 2 << "\n";
 }

@@ -52,6 +52,22 @@ public:
   void RemoveAllScatteringPoints();
   ///@}
 
+  ///@{
+  /**
+   * How the data is split between ranks in distributed rendering, as
+   * vtkExtentTranslator's modes: 0, 1, 2 slabs across x, y, z (the slice
+   * axis of a native view whose view-up is that axis: no light ray crosses a
+   * slab), 3 ParaView's default blocks. Default 2 (z slabs). Sources that
+   * cannot produce sub-extents are split as they split themselves.
+   */
+  vtkSetClampMacro(SplitMode, int, 0, 3);
+  vtkGetMacro(SplitMode, int);
+  ///@}
+
+  /// Asks the input for this rank's slab (SplitMode), then as the base class.
+  int RequestUpdateExtent(vtkInformation* request, vtkInformationVector** inputVector,
+    vtkInformationVector* outputVector) override;
+
   /// The mapper itself (for tests and scripts in the same process).
   vtkVolumeMapper* GetVolumeMapper();
 
@@ -65,6 +81,7 @@ protected:
 private:
   vtkSlitLightVolumeMapper* SlitLightMapper();
   std::vector<double> ScatteringPoints;
+  int SplitMode = 2;
   bool ScatteringChanged = false;
 
   vtkSlitLightRepresentation(const vtkSlitLightRepresentation&) = delete;
