@@ -40,10 +40,10 @@ def write_vti(image, name):
     return path
 
 
-def camera_of(image, azimuth=30.0):
+def camera_of(image, azimuth=30.0, up=(0.0, 0.0, 1.0)):
     """The project's native view (scenes.look_at_volume: view-up the slice axis)."""
     ren, _ = scenes.make_renderer(*SIZE)
-    cam = scenes.look_at_volume(ren, image, azimuth=azimuth)
+    cam = scenes.look_at_volume(ren, image, azimuth=azimuth, up=up)
     return {"position": cam.GetPosition(), "focal": cam.GetFocalPoint(), "up": cam.GetViewUp(),
             "scale": cam.GetParallelScale()}
 

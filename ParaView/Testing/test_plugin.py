@@ -113,8 +113,8 @@ def test_real_ct():
         pytest.skip(f"real CT absent: no cthead_128x128x113.mhd in {scenes.DATA_DIR}")
     image = scenes.read_volume(path)
     vti = pvscene.write_vti(image, "cthead")
-    with pvscene.Scene(vti, scenes.CTHEAD_BONE, camera=pvscene.camera_of(image, azimuth=20.0),
-                       opacity_unit=2.0) as scene:
+    camera = pvscene.camera_of(image, azimuth=20.0, up=(0.0, 0.0, -1.0))  # CThead's z runs downwards
+    with pvscene.Scene(vti, scenes.CTHEAD_BONE, camera=camera, opacity_unit=2.0) as scene:
         scene.add_side_light(azimuth_deg=60.0)
         got = scene.render("cthead_bone")
         assert lit_fraction(got) > 0.1, "the head is not in the image"
