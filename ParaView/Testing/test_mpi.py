@@ -49,9 +49,10 @@ def phantom_file():
 
 @pytest.mark.xfail(strict=True, reason=(
     "unshaded and unshadowed, 2 ranks differ from 1 at the rows of the volume's outermost slices "
-    "(each rank's outer boundary, up to 85 grey levels; the seam rows between the slabs are equal), "
-    "although the same two slabs rendered in plain VTK and composited equal the whole; not yet found "
-    "(IceT draws each rank with its own projection matrix and viewport: candidates)"))
+    "(up to 84 grey levels; the seam rows between the slabs are equal). Not the mapper: on one rank "
+    "ParaView renders each slab exactly as plain VTK does, and the two slab images composite to the "
+    "whole exactly; each rank's mapper gets the same pixel frame, sample step and window, and no "
+    "clipping or cropping. So it is in ParaView's parallel path (IceT compositing): not yet found"))
 def test_unshaded_no_shadows_equals_one_rank():
     assert seam("front", "Z Slabs", shadows=0, shade=0) <= 1
 
