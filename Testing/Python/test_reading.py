@@ -284,6 +284,8 @@ def test_corrupt_dicom_folder_says_so(tmp_path, quiet):
     assert "no DICOM image VTK can read" in message, message
 
 
+@pytest.mark.skipif(bool(os.environ.get("ASAN_OPTIONS")) or "asan" in os.environ.get("LD_PRELOAD", ""),
+                    reason="a sanitized process's shadow memory needs more address space than the limit set here")
 def test_available_memory_follows_the_address_space_limit():
     import resource
     import subprocess
