@@ -556,38 +556,38 @@ private:
   /// A field of 3 floats per voxel, trilinear at (x, y) between the plane's slices.
   glm::vec3 Trilinear3(const float* field, double x, double y) const
   {
-    const int nx = vol->dims[0], ny = vol->dims[1];
-    int i = std::min(static_cast<int>(x), std::max(nx - 2, 0));
-    int j = std::min(static_cast<int>(y), std::max(ny - 2, 0));
-    const float fx = static_cast<float>(x - i), fy = static_cast<float>(y - j);
-    const int di = nx > 1 ? 3 : 0, dj = ny > 1 ? 3 * nx : 0;
-    auto bilinear = [&](int k) {
-      const float* p = field + 3 * ((static_cast<size_t>(k) * ny + j) * nx + i);
-      glm::vec3 a(p[0], p[1], p[2]), b(p[di], p[di + 1], p[di + 2]);
-      glm::vec3 c(p[dj], p[dj + 1], p[dj + 2]), d(p[dj + di], p[dj + di + 1], p[dj + di + 2]);
-      return glm::mix(glm::mix(a, b, fx), glm::mix(c, d, fx), fy);
-    };
-    return glm::mix(bilinear(k0), bilinear(k1), f);
+    const size_t nx = vol->dims[0], ny = vol->dims[1];
+    return this->Trilinear(x, y, [&](int k, int i, int j) {
+      const float* p = field + 3 * ((k * ny + j) * nx + i);
+      return glm::vec3(p[0], p[1], p[2]);
+    });
   }
 
   /// Trilinear3 of the central differences (VoxelDifferences), computed here.
   glm::vec3 TrilinearDifferences(double x, double y) const
   {
     const int nx = vol->dims[0], ny = vol->dims[1];
-    int i = std::min(static_cast<int>(x), std::max(nx - 2, 0));
-    int j = std::min(static_cast<int>(y), std::max(ny - 2, 0));
+    const std::ptrdiff_t slice = static_cast<std::ptrdiff_t>(nx) * ny;
+    return this->Trilinear(x, y, [&](int k, int i, int j) {
+      const Neighbours nb = NeighbourSlices(vol->density, slice, k, vol->dims[2]);
+      float g[3];
+      VoxelDifferences(vol->density + k * slice, nb.below, nb.above, nb.h, nx, ny, i, j, g);
+      return glm::vec3(g[0], g[1], g[2]);
+    });
+  }
+
+  /// corner(k, i, j) (a voxel's vec3) trilinear at (x, y) between the plane's slices.
+  template <typename Corner>
+  glm::vec3 Trilinear(double x, double y, Corner corner) const
+  {
+    const int nx = vol->dims[0], ny = vol->dims[1];
+    const int i = std::min(static_cast<int>(x), std::max(nx - 2, 0));
+    const int j = std::min(static_cast<int>(y), std::max(ny - 2, 0));
     const float fx = static_cast<float>(x - i), fy = static_cast<float>(y - j);
     const int i1 = nx > 1 ? i + 1 : i, j1 = ny > 1 ? j + 1 : j;
-    const std::ptrdiff_t slice = static_cast<std::ptrdiff_t>(nx) * ny;
     auto bilinear = [&](int k) {
-      const float* s = vol->density + k * slice;
-      const Neighbours nb = NeighbourSlices(vol->density, slice, k, vol->dims[2]);
-      auto at = [&](int ii, int jj) {
-        float g[3];
-        VoxelDifferences(s, nb.below, nb.above, nb.h, nx, ny, ii, jj, g);
-        return glm::vec3(g[0], g[1], g[2]);
-      };
-      return glm::mix(glm::mix(at(i, j), at(i1, j), fx), glm::mix(at(i, j1), at(i1, j1), fx), fy);
+      return glm::mix(glm::mix(corner(k, i, j), corner(k, i1, j), fx),
+        glm::mix(corner(k, i, j1), corner(k, i1, j1), fx), fy);
     };
     return glm::mix(bilinear(k0), bilinear(k1), f);
   }
