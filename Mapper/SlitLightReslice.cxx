@@ -25,7 +25,15 @@ void ResliceField(const float* data, int components, const int dims[3], vtkMatri
   std::vector<float>().swap(out);
   const std::ptrdiff_t nx = outDims[0], ny = outDims[1], nz = outDims[2];
   out.assign(static_cast<size_t>(nx * ny * nz * components), 0.0f);
-  const std::ptrdiff_t sx = components, sy = sx * dims[0], sz = sy * dims[1];
+  // Per input axis: the stride, and the step to the next voxel (0 along an axis of one voxel).
+  const std::ptrdiff_t stride[3] = { components, components * dims[0],
+    components * static_cast<std::ptrdiff_t>(dims[0]) * dims[1] };
+  std::ptrdiff_t step[3];
+  for (int r = 0; r < 3; ++r)
+  {
+    step[r] = dims[r] > 1 ? stride[r] : 0;
+  }
+  auto lerp = [](float u, float v, float t) { return u + (v - u) * t; };
   slitlight::ParallelFor(threads, 0, nz, 1, [&](vtkIdType kb, vtkIdType ke) {
     for (std::ptrdiff_t k = kb; k < ke; ++k)
     {
@@ -40,21 +48,17 @@ void ResliceField(const float* data, int components, const int dims[3], vtkMatri
         float* row = out.data() + components * (k * ny + j) * nx;
         for (std::ptrdiff_t i = 0; i < nx; ++i)
         {
-          double q[3];
           std::ptrdiff_t at = 0;
           float w[3];
-          std::ptrdiff_t step[3];
           bool inside = true;
           for (int r = 0; r < 3 && inside; ++r)
           {
-            q[r] = a[r].base + a[r].perX * i;
-            const double last = dims[r] - 1;
-            inside = q[r] >= -0.5 && q[r] <= last + 0.5;
-            const double c = std::min(std::max(q[r], 0.0), last);
+            const double q = a[r].base + a[r].perX * i, last = dims[r] - 1;
+            inside = q >= -0.5 && q <= last + 0.5;
+            const double c = std::min(std::max(q, 0.0), last);
             const std::ptrdiff_t n = std::min(static_cast<std::ptrdiff_t>(c), std::max<std::ptrdiff_t>(dims[r] - 2, 0));
             w[r] = static_cast<float>(c - n);
-            step[r] = dims[r] > 1 ? (r == 0 ? sx : r == 1 ? sy : sz) : 0;
-            at += n * (r == 0 ? sx : r == 1 ? sy : sz);
+            at += n * stride[r];
           }
           if (!inside)
           {
@@ -63,7 +67,6 @@ void ResliceField(const float* data, int components, const int dims[3], vtkMatri
           for (int c = 0; c < components; ++c)
           {
             const float* p = data + at + c;
-            auto lerp = [](float u, float v, float t) { return u + (v - u) * t; };
             const float x00 = lerp(p[0], p[step[0]], w[0]), x10 = lerp(p[step[1]], p[step[1] + step[0]], w[0]);
             const float x01 = lerp(p[step[2]], p[step[2] + step[0]], w[0]);
             const float x11 = lerp(p[step[2] + step[1]], p[step[2] + step[1] + step[0]], w[0]);
