@@ -21,8 +21,8 @@ struct ComponentPrep
   Tables tables[Max]; // the frame's, per component
   Tables light;       // opacity per unit distance = density (LightDensity)
   std::array<double, 15> densityKey{}; // the scalars, their time, how many, each one and its window
-  std::array<double, 5> lightKey{};    // densityGeneration, the property, its time, the table size
-  std::array<double, 9> tablesKey{};
+  std::array<double, 6> lightKey{}; // densityGeneration, the property, its time, the table size, count, scale
+  std::array<double, 10> tablesKey{};
   std::array<unsigned long, 2> reslicedKey[Max] = {}; // the volume's reslice and the component's densities
   unsigned long densityGeneration = 0;
   unsigned long lightGeneration = 0; // the source's generation when LightDensity wrote it

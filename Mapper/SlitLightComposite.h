@@ -493,7 +493,8 @@ struct SliceLookup
     {
       // Inside: every difference is over two voxels (VoxelDifferences' x 0.5f).
       const float* p = s + c.at;
-      return Lerp4(Lerp4(Inner(p, 0), Inner(p, 1), c.fx), Lerp4(Inner(p, r), Inner(p, r + 1), c.fx), c.fy);
+      return Lerp4(Lerp4(this->Inner(p, 0, k, c.i, c.j), this->Inner(p, 1, k, c.i + 1, c.j), c.fx),
+        Lerp4(this->Inner(p, r, k, c.i, c.j + 1), this->Inner(p, r + 1, k, c.i + 1, c.j + 1), c.fx), c.fy);
     }
     const Neighbours nb = NeighbourSlices(vol->density, static_cast<std::ptrdiff_t>(slice), k, nz);
     const int i1 = c.i + di, j1 = c.j + (dj ? 1 : 0);
@@ -501,18 +502,25 @@ struct SliceLookup
     return Lerp4(a, Lerp4(Border(s, nb, c.i, j1), Border(s, nb, i1, j1), c.fx), c.fy);
   }
 
-  /// The differences at voxel p + o, inside the volume (named functions, not lambdas: see Bilinear3).
-  SLITLIGHT_INLINE vec4a Inner(const float* p, std::ptrdiff_t o) const
+  /// The differences at voxel p + o, (i, j) of slice k, inside the volume
+  /// (named functions, not lambdas: see Bilinear3).
+  SLITLIGHT_INLINE vec4a Inner(const float* p, std::ptrdiff_t o, int k, int i, int j) const
   {
     const std::ptrdiff_t r = nx, z = static_cast<std::ptrdiff_t>(slice);
-    return vec4a((p[o + 1] - p[o - 1]) * 0.5f, (p[o + r] - p[o - r]) * 0.5f, (p[o + z] - p[o - z]) * 0.5f, 0.0f);
+    const vec4a v((p[o + 1] - p[o - 1]) * 0.5f, (p[o + r] - p[o - r]) * 0.5f, (p[o + z] - p[o - z]) * 0.5f, 0.0f);
+    if (v.x * v.x + v.y * v.y + v.z * v.z > FlatSquared)
+    {
+      return v;
+    }
+    const Neighbours nb = NeighbourSlices(vol->density, z, k, nz);
+    return this->Border(vol->density + k * z, nb, i, j);
   }
 
   /// The differences at voxel (i, j) of slice s, anywhere.
   SLITLIGHT_INLINE vec4a Border(const float* s, const Neighbours& nb, int i, int j) const
   {
     float g[3];
-    VoxelDifferences(s, nb.below, nb.above, nb.h, nx, ny, i, j, g);
+    VoxelDifferences(s, nb, nx, ny, i, j, g);
     return vec4a(g[0], g[1], g[2], 0.0f);
   }
 

@@ -571,7 +571,7 @@ private:
     return this->Trilinear(x, y, [&](int k, int i, int j) {
       const Neighbours nb = NeighbourSlices(vol->density, slice, k, vol->dims[2]);
       float g[3];
-      VoxelDifferences(vol->density + k * slice, nb.below, nb.above, nb.h, nx, ny, i, j, g);
+      VoxelDifferences(vol->density + k * slice, nb, nx, ny, i, j, g);
       return glm::vec3(g[0], g[1], g[2]);
     });
   }

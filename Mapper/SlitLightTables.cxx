@@ -12,7 +12,7 @@ namespace slitlight
 {
 void BuildTables(vtkVolumeProperty* property, int component, double weight,
   vtkPiecewiseFunction* scattering, double lo, double hi, int tableSize, double step, bool shadows,
-  bool shade, bool white, Tables& tab)
+  bool shade, bool white, double unitScale, Tables& tab)
 {
   const int n = std::max(tableSize, 2);
   tab.size = n;
@@ -36,6 +36,7 @@ void BuildTables(vtkVolumeProperty* property, int component, double weight,
   {
     unit = 1.0;
   }
+  unit *= unitScale > 0.0 && std::isfinite(unitScale) ? unitScale : 1.0;
   const double exponent = step / unit;
   tab.unitDistance = unit;
 

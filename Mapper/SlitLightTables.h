@@ -20,10 +20,13 @@ namespace slitlight
  * absorbs before it scatters is accounted for (Tables::litWeight).
  * white: the colour is 1 (dependent components, whose per-voxel colour,
  * Volume::colour, multiplies the tinted terms).
+ * unitScale: world units per data unit (the volume's scale), by which the
+ * property's ScalarOpacityUnitDistance, in data units as in VTK, is taken
+ * to the world units that step and the light's paths are measured in.
  */
 void BuildTables(vtkVolumeProperty* property, int component, double weight,
   vtkPiecewiseFunction* scattering, double lo, double hi, int tableSize, double step, bool shadows,
-  bool shade, bool white, Tables& tables);
+  bool shade, bool white, double unitScale, Tables& tables);
 }
 
 #endif

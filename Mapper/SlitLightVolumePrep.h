@@ -52,35 +52,87 @@ inline float Reciprocal(int h)
   return h == 2 ? 0.5f : h == 1 ? 1.0f : 0.0f;
 }
 
-/// Voxel (i, j, k)'s central differences of the normalized density in
-/// index units: one-sided at the borders, zero along an axis of one voxel.
-/// The kernel computes them on the fly from the densities (no gradient
-/// volume: 12 bytes a voxel); CentralDifferences stores the same floats.
-/// s: the voxel's slice, sm / sp: the slices below and above (s itself at
-/// the first and last), hz: their distance in slices (0: one slice).
-inline void VoxelDifferences(const float* s, const float* sm, const float* sp, float hz,
-  std::ptrdiff_t nx, std::ptrdiff_t ny, std::ptrdiff_t i, std::ptrdiff_t j, float g[3])
-{
-  // (x * 0.5f is x / 2.0f to the bit, and x * 1.0f is x: no divisions)
-  const std::ptrdiff_t at = i + nx * j;
-  const bool xl = i > 0, xh = i < nx - 1, yl = j > 0, yh = j < ny - 1;
-  g[0] = (s[at + xh] - s[at - xl]) * Reciprocal(xl + xh);
-  g[1] = (s[at + (yh ? nx : 0)] - s[at - (yl ? nx : 0)]) * Reciprocal(yl + yh);
-  g[2] = (sp[at] - sm[at]) * (hz > 1.5f ? 0.5f : hz > 0.5f ? 1.0f : 0.0f);
-}
-
 /// The slices below and above slice k of d (the slice itself at the first
-/// and last) and their distance in slices, for VoxelDifferences.
+/// and last) and their distance in slices, for VoxelDifferences; the
+/// volume itself for FlatVoxelDirection.
 struct Neighbours
 {
   const float *below, *above;
   float h;
+  const float* d;
+  std::ptrdiff_t slice;
+  int k, nz;
 };
 inline Neighbours NeighbourSlices(const float* d, std::ptrdiff_t slice, int k, int nz)
 {
   const float* s = d + k * slice;
   const bool lo = k > 0, hi = k < nz - 1;
-  return { lo ? s - slice : s, hi ? s + slice : s, static_cast<float>((lo ? 1 : 0) + (hi ? 1 : 0)) };
+  return { lo ? s - slice : s, hi ? s + slice : s, static_cast<float>((lo ? 1 : 0) + (hi ? 1 : 0)), d,
+    slice, k, nz };
+}
+
+/// Central differences this small are no direction: 1e-5 of the density
+/// window over two voxels, vtkFixedPointVolumeRayCastMapper's tolerance
+/// (the square of half of it: ours are halved).
+constexpr float FlatSquared = 2.5e-11f;
+
+/// vtkFixedPointVolumeRayCastMapper's rule for a voxel whose central
+/// differences vanish (a flat interior next to an edge): its normal is
+/// taken from differences 2, then 3 voxels apart; its gradient magnitude
+/// stays 0. So g is that direction at length 1e-6 (shading normalises it;
+/// gradient opacity sees 0), or 0 when the voxel is flat 3 voxels around.
+/// Out of line: the inner loops only test for it.
+#if defined(__GNUC__)
+__attribute__((noinline))
+#endif
+inline void FlatVoxelDirection(const Neighbours& nb, std::ptrdiff_t nx, std::ptrdiff_t ny,
+  std::ptrdiff_t i, std::ptrdiff_t j, float g[3])
+{
+  const std::ptrdiff_t n[3] = { nx, ny, nb.nz }, at[3] = { i, j, nb.k }, step[3] = { 1, nx, nb.slice };
+  const float* voxel = nb.d + nb.k * nb.slice + j * nx + i;
+  for (std::ptrdiff_t dist = 2; dist <= 3; ++dist)
+  {
+    float len2 = 0.0f;
+    for (int a = 0; a < 3; ++a)
+    {
+      // The slope over [at - dist, at + dist] clipped to the volume (one-sided at its faces).
+      const std::ptrdiff_t lo = std::max<std::ptrdiff_t>(at[a] - dist, 0) - at[a];
+      const std::ptrdiff_t hi = std::min<std::ptrdiff_t>(at[a] + dist, n[a] - 1) - at[a];
+      g[a] = hi > lo ? (voxel[hi * step[a]] - voxel[lo * step[a]]) / static_cast<float>(hi - lo) : 0.0f;
+      len2 += g[a] * g[a];
+    }
+    if (len2 > FlatSquared)
+    {
+      const float scale = 1e-6f / std::sqrt(len2);
+      for (int a = 0; a < 3; ++a)
+      {
+        g[a] *= scale;
+      }
+      return;
+    }
+  }
+  g[0] = g[1] = g[2] = 0.0f;
+}
+
+/// Voxel (i, j, nb.k)'s central differences of the normalized density in
+/// index units: one-sided at the borders, zero along an axis of one voxel,
+/// FlatVoxelDirection where they vanish. The kernel computes them on the
+/// fly from the densities (no gradient volume: 12 bytes a voxel);
+/// CentralDifferences stores the same floats. s: the voxel's slice.
+inline void VoxelDifferences(const float* s, const Neighbours& nb, std::ptrdiff_t nx, std::ptrdiff_t ny,
+  std::ptrdiff_t i, std::ptrdiff_t j, float g[3])
+{
+  // (x * 0.5f is x / 2.0f to the bit, and x * 1.0f is x: no divisions)
+  const std::ptrdiff_t at = i + nx * j;
+  const bool xl = i > 0, xh = i < nx - 1, yl = j > 0, yh = j < ny - 1;
+  const float hz = nb.h;
+  g[0] = (s[at + xh] - s[at - xl]) * Reciprocal(xl + xh);
+  g[1] = (s[at + (yh ? nx : 0)] - s[at - (yl ? nx : 0)]) * Reciprocal(yl + yh);
+  g[2] = (nb.above[at] - nb.below[at]) * (hz > 1.5f ? 0.5f : hz > 0.5f ? 1.0f : 0.0f);
+  if (!(g[0] * g[0] + g[1] * g[1] + g[2] * g[2] > FlatSquared))
+  {
+    FlatVoxelDirection(nb, nx, ny, i, j, g);
+  }
 }
 
 /// Central differences (VoxelDifferences) of slices [kBegin, kEnd), 3 floats a voxel.
@@ -96,7 +148,7 @@ inline void CentralDifferences(
     {
       for (std::ptrdiff_t i = 0; i < nx; ++i)
       {
-        VoxelDifferences(s, nb.below, nb.above, nb.h, nx, ny, i, j, grad + 3 * (k * slice + j * nx + i));
+        VoxelDifferences(s, nb, nx, ny, i, j, grad + 3 * (k * slice + j * nx + i));
       }
     }
   }

@@ -119,7 +119,7 @@ struct vtkSlitLightVolumeMapper::Internals
   double windowUsed[2] = { 0.0, 0.0 };
   bool gradientsWanted = false;
   slitlight::Tables tables;
-  std::array<double, 9> tablesKey{}; // what the tables were built from
+  std::array<double, 10> tablesKey{}; // what the tables were built from
   vtkVolumeProperty* tablesProperty = nullptr;
   slitlight::FrameTables frameTables;
   unsigned long tablesGeneration = 0;  // counts the rebuilds of tables
@@ -343,6 +343,9 @@ struct vtkSlitLightVolumeMapper::FrameState
   bool perspective = false;
   vtkNew<vtkMatrix4x4> sampleToPhysical, indexToWorld;
   double minSpacing = 1.0, step = 1.0, imageStep = 1.0;
+  // World units per data unit: the volume matrix's scale. VTK's CPU and GPU
+  // mappers take SampleDistance and ScalarOpacityUnitDistance in data units.
+  double dataToWorld = 1.0;
   slitlight::ImageFrame pixels, frame;
   slitlight::ImageGrid grid;
   vtkLight* light = nullptr; // the slit light (null: a headlight)
@@ -646,6 +649,25 @@ void vtkSlitLightVolumeMapper::FunctionColours(FrameState& f)
   }
 }
 
+namespace
+{
+/// The cube root of the volume matrix's 3x3 determinant: its scale (exact
+/// for a uniform one; the mean length change for others). 1 when singular.
+double VolumeScale(vtkMatrix4x4* m)
+{
+  double a[3][3];
+  for (int r = 0; r < 3; ++r)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      a[r][c] = m->GetElement(r, c);
+    }
+  }
+  const double s = std::cbrt(std::abs(vtkMath::Determinant3x3(a)));
+  return std::isfinite(s) && s > 0.0 ? s : 1.0;
+}
+}
+
 bool vtkSlitLightVolumeMapper::SetUpCamera(FrameState& f)
 {
   // A perspective camera is rendered exactly, in every blend mode (each
@@ -675,6 +697,7 @@ bool vtkSlitLightVolumeMapper::SetUpCamera(FrameState& f)
   vtkMatrix4x4::Multiply4x4(f.input->GetIndexToPhysicalMatrix(), offset, f.sampleToPhysical);
   // Index -> world: the volume's matrix times that.
   vtkMatrix4x4::Multiply4x4(f.vol->GetMatrix(), f.sampleToPhysical, f.indexToWorld);
+  f.dataToWorld = VolumeScale(f.vol->GetMatrix());
   Internals& impl = *this->Impl;
   std::copy(&f.indexToWorld->Element[0][0], &f.indexToWorld->Element[0][0] + 16, impl.source.indexToWorld);
   f.minSpacing = VTK_DOUBLE_MAX;
@@ -718,11 +741,13 @@ void vtkSlitLightVolumeMapper::SetUpLevelOfDetail(FrameState& f)
     this->SampleDistance = this->SpacingAdjustedSampleDistance(spacing, extent);
     this->InteractiveSampleDistance = 2.0 * this->SampleDistance;
   }
-  double step = this->SampleDistance > 0.0 ? this->SampleDistance : f.minSpacing / this->SamplesPerVoxel;
+  double step = this->SampleDistance > 0.0 ? this->SampleDistance * f.dataToWorld
+                                           : f.minSpacing / this->SamplesPerVoxel;
   double imageStep = this->ImageSampleDistance;
   if (interactive)
   {
-    step = this->InteractiveSampleDistance > 0.0 ? this->InteractiveSampleDistance : 2.0 * step;
+    step = this->InteractiveSampleDistance > 0.0 ? this->InteractiveSampleDistance * f.dataToWorld
+                                                 : 2.0 * step;
     // Scale the pixel spacing by the root of the time ratio of the last frame.
     const double previous = this->LastInteractive ? this->LastImageSampleDistance : 2.0;
     const double ratio = this->LastInteractive && allocated > 0.0 && this->LastRenderTime > 0.0
@@ -1176,16 +1201,16 @@ void vtkSlitLightVolumeMapper::UpdateTables(FrameState& f)
   // included in its MTime), the scattering function, the window, the step,
   // the table size and shadows.
   Internals& impl = *this->Impl;
-  const std::array<double, 9> tablesKey = { static_cast<double>(f.property->GetMTime()),
+  const std::array<double, 10> tablesKey = { static_cast<double>(f.property->GetMTime()),
     this->ScatteringFunction ? static_cast<double>(this->ScatteringFunction->GetMTime()) : -1.0,
-    f.window[0], f.window[1], f.step, static_cast<double>(this->LookupTableSize),
+    f.window[0], f.window[1], f.step, f.dataToWorld, static_cast<double>(this->LookupTableSize),
     static_cast<double>(this->Shadows != 0) + 2.0 * f.shade + 4.0 * f.tfComponent + 64.0 * f.weight,
     static_cast<double>(reinterpret_cast<uintptr_t>(this->ScatteringFunction)),
     static_cast<double>(f.dependent) };
   if (tablesKey != impl.tablesKey || impl.tablesProperty != f.property)
   {
     slitlight::BuildTables(f.property, f.tfComponent, f.weight, this->ScatteringFunction, f.window[0],
-      f.window[1], this->LookupTableSize, f.step, this->Shadows != 0, f.shade, f.dependent != 0, impl.tables);
+      f.window[1], this->LookupTableSize, f.step, this->Shadows != 0, f.shade, f.dependent != 0, f.dataToWorld, impl.tables);
     impl.tablesKey = tablesKey;
     impl.tablesProperty = f.property;
     ++impl.tablesGeneration;
@@ -1844,9 +1869,9 @@ void vtkSlitLightVolumeMapper::UpdateLightDensity(FrameState& f, const double wi
   // component's densities (whose caches are told).
   Internals& impl = *this->Impl;
   slitlight::ComponentPrep& cp = impl.components;
-  const std::array<double, 5> key = { static_cast<double>(cp.densityGeneration),
+  const std::array<double, 6> key = { static_cast<double>(cp.densityGeneration),
     static_cast<double>(reinterpret_cast<uintptr_t>(f.property)), static_cast<double>(f.property->GetMTime()),
-    static_cast<double>(this->LookupTableSize), static_cast<double>(f.weightedCount) };
+    static_cast<double>(this->LookupTableSize), static_cast<double>(f.weightedCount), f.dataToWorld };
   if (key == cp.lightKey && impl.source.generation == cp.lightGeneration)
   {
     return;
@@ -1859,7 +1884,7 @@ void vtkSlitLightVolumeMapper::UpdateLightDensity(FrameState& f, const double wi
   {
     const int c = f.weighted[n];
     slitlight::BuildTables(f.property, c, f.property->GetComponentWeight(c), nullptr, windows[n][0],
-      windows[n][1], this->LookupTableSize, 1.0, false, false, false, tabs[n]);
+      windows[n][1], this->LookupTableSize, 1.0, false, false, false, 1.0, tabs[n]);
     d[n] = cp.source[n].density.data();
   }
   slitlight::Prepared& source = impl.source;
@@ -1868,7 +1893,8 @@ void vtkSlitLightVolumeMapper::UpdateLightDensity(FrameState& f, const double wi
   slitlight::ParallelFor(this->NumberOfThreads, 0, voxels, 65536, [&](vtkIdType b, vtkIdType e) {
     slitlight::LightDensity(d, tabs, f.weightedCount, unit, b, e, source.density.data());
   });
-  slitlight::LightTables(this->LookupTableSize, unit, cp.light);
+  // The density is an opacity per data unit; the light's paths are in world units.
+  slitlight::LightTables(this->LookupTableSize, unit * f.dataToWorld, cp.light);
   source.gradient.clear();
   ++source.generation;
   std::copy(f.sampleDims, f.sampleDims + 3, source.dims);
@@ -1945,10 +1971,10 @@ void vtkSlitLightVolumeMapper::UpdateComponentTables(FrameState& f)
   // Each component's tables from its own functions, weight and window
   // (its opacity times its weight, as the one weighted component's).
   slitlight::ComponentPrep& cp = this->Impl->components;
-  const std::array<double, 9> key = { static_cast<double>(f.property->GetMTime()),
+  const std::array<double, 10> key = { static_cast<double>(f.property->GetMTime()),
     static_cast<double>(reinterpret_cast<uintptr_t>(f.property)),
     this->ScatteringFunction ? static_cast<double>(this->ScatteringFunction->GetMTime()) : -1.0,
-    static_cast<double>(reinterpret_cast<uintptr_t>(this->ScatteringFunction)), f.step,
+    static_cast<double>(reinterpret_cast<uintptr_t>(this->ScatteringFunction)), f.step, f.dataToWorld,
     static_cast<double>(this->LookupTableSize), static_cast<double>(this->Shadows != 0) + 2.0 * f.shade,
     static_cast<double>(cp.densityGeneration), static_cast<double>(f.weightedCount) };
   if (key == cp.tablesKey)
@@ -1964,7 +1990,7 @@ void vtkSlitLightVolumeMapper::UpdateComponentTables(FrameState& f)
       f.scalars->GetFiniteRange(window, c);
     }
     slitlight::BuildTables(f.property, c, f.property->GetComponentWeight(c), this->ScatteringFunction,
-      window[0], window[1], this->LookupTableSize, f.step, this->Shadows != 0, f.shade, false, cp.tables[n]);
+      window[0], window[1], this->LookupTableSize, f.step, this->Shadows != 0, f.shade, false, f.dataToWorld, cp.tables[n]);
   }
   cp.tablesKey = key;
 }

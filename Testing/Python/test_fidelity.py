@@ -29,9 +29,8 @@ AMBIENT_UNSHADED = "Shade off still adds the Ambient term (FP and GPU ignore the
 SHADED = "shaded image 1.7-3.8x brighter than FP (ambient/diffuse/specular combination differs)"
 ONE_LIGHT = "only the first light is used (vtkLightKit: image ~0.66x FP)"
 XFAIL = {
-    # measured after the shading model became VTK's (bench/fidelity.py --size 128):
-    # brightness 0.87 of FP (GPU: 1.28); the opaque scenes with vtkLightKit are within 3%.
-    "sphere white semi shade lightkit": "semi-transparent sphere under vtkLightKit: 0.87x FP's brightness",
+    # (the semi-transparent sphere under vtkLightKit was 0.87x FP's brightness
+    # until flat voxels took their normals from 2-3 voxels away, as FP does)
 }
 
 FAST = [sc for sc in F.scene_list() if sc["fast"]]

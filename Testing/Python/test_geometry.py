@@ -129,3 +129,42 @@ def test_constant_volume_with_shading_has_no_reflection_and_no_nan():
     assert (img[5:11, 5:11, :3] == 0.0).all()
     assert (flat[5:11, 5:11, :3] > 0.1).all()
     np.testing.assert_array_equal(img[..., 3], flat[..., 3])  # the same absorption
+
+
+@pytest.mark.parametrize("shadows", [0, 1])
+def test_a_scaled_volume_seen_scaled_gives_the_same_image(shadows):
+    # vtkVolume::SetScale(s) with the camera scaled by s: VTK's mappers take
+    # SampleDistance and ScalarOpacityUnitDistance in data units, so the
+    # image must not change (opacity per world unit made it more opaque).
+    from vtkmodules.vtkRenderingCore import vtkLight
+
+    centre, radius = (16.0, 16.0, 16.0), 11.0
+    a3 = ball((33, 33, 33), (1, 1, 1), centre, radius, edge=3.0)
+    a3[:, :14, :] *= 0.5
+    image = volume_from_array(a3)
+    prop = step_property(threshold=0.2, opacity=0.1, unit=2.0, shade=True)
+    images = []
+    for s in (1.0, 2.5):
+        ren, win = scenes.make_renderer(64, 64)
+        vol, m = slhelpers.volume_actor(image, prop)
+        vol.SetScale(s)
+        m.SetShadows(shadows)
+        m.SetSampleDistance(0.5)  # in data units
+        ren.AddVolume(vol)
+        cam = scenes.look_at_volume(ren, image, azimuth=25.0)
+        dop = cam.GetDirectionOfProjection()
+        cam.SetFocalPoint(*(s * c for c in centre))
+        cam.SetPosition(*(s * c - 100.0 * s * v for c, v in zip(centre, dop)))
+        cam.SetParallelScale(20.0 * s)
+        light = vtkLight()
+        light.SetLightTypeToSceneLight()
+        light.SetPositional(0)
+        light.SetFocalPoint(0.0, 0.0, 0.0)
+        light.SetPosition(1.0, 0.0, 0.6)  # beside the view, in the slice planes
+        ren.AddLight(light)
+        ren.ResetCameraClippingRange()
+        m.SetTerminationThreshold(0.0)
+        images.append(scenes.image_to_numpy(m.RenderToImage(ren, vol)))
+    a, b = images
+    assert a[..., 3].max() > 0.5
+    assert np.abs(a - b).max() < 1e-3

@@ -365,8 +365,6 @@ def test_several_volumes_in_one_renderer():
 
 RESLICED = ("a vtkVolume rotation out of the slice axis (resliced path): RMS {} vs the GPU's {} unshaded, "
             "and farther at a finer step (SampleDistance 0.5: {}); the same rotation shaded passes")
-SCALE = ("vtkVolume scale: our opacity is per world unit, FP's and the GPU's per data unit "
-         "(SetScale(1.5): RMS 15.4 vs the GPU's 8.8, the blue outer shell more opaque)")
 
 
 @pytest.mark.parametrize("how, shade", [
@@ -374,7 +372,13 @@ SCALE = ("vtkVolume scale: our opacity is per world unit, FP's and the GPU's per
     pytest.param("rotate", False, marks=pytest.mark.xfail(
         strict=True, raises=AssertionError, reason=RESLICED.format(7.9, 7.4, "8.9 vs 7.1"))),
     ("user-matrix", False),  # (resliced before ResliceObliqueViews became off: RMS 8.4 vs the GPU's 7.7)
-    pytest.param("scale", False, marks=pytest.mark.xfail(strict=True, raises=AssertionError, reason=SCALE))])
+    # vtkVolume scale: opacity and SampleDistance per data unit, as FP and the GPU
+    # (per world unit before: SetScale(1.5) gave RMS 15.4 vs the GPU's 8.8).
+    ("scale", False),
+    pytest.param("scale-anisotropic", False, marks=pytest.mark.xfail(strict=True, raises=AssertionError, reason=(
+        "an anisotropic vtkVolume scale: opacity is taken per data unit with the matrix's mean scale "
+        "(the cube root of its determinant), not per direction: SetScale(1.5, 0.8, 1.2) RMS 15.7 vs "
+        "the GPU's 10.8")))])
 def test_volume_matrix(how, shade):
     # TestGPURayCastVolumeRotation, TestGPURayCastOrientedVolume, TestGPURayCastVolumeScale,
     # TestGPURayCastCameraInsideTransformation, TestGPURayCastCropping (SetUserTransform)
@@ -394,6 +398,8 @@ def test_volume_matrix(how, shade):
             v.SetPosition(5.0, -3.0, 2.0)
         elif how == "scale":
             v.SetScale(1.5)
+        elif how == "scale-anisotropic":
+            v.SetScale(1.5, 0.8, 1.2)
         elif how == "mirror":  # TestGPURayCastVolumeOrientation
             v.SetScale(-1.0, 1.0, 1.0)
         else:
@@ -670,10 +676,9 @@ def gradient_opacity(p):
     return p
 
 
-@pytest.mark.parametrize("shade", [False, pytest.param(True, marks=pytest.mark.xfail(
-    strict=True, raises=AssertionError,
-    reason="shaded, 0.57x FP's brightness (GPU 1.13x): the flat insides the function keeps have no "
-           "gradient here; FP takes their normals from 2-3 voxels away (unshaded: 6.99 vs GPU 7.93, passes)"))])
+# (shaded was 0.57x FP's brightness until flat voxels took their normals from
+# 2-3 voxels away as FP does: SlitLightVolumePrep.h FlatVoxelDirection)
+@pytest.mark.parametrize("shade", [False, True])
 def test_gradient_opacity(shade):
     # TestGPURayCastGradientOpacity, TestGPURayCastGradientOpacityLight, TestFixedPointRayCasterNearest
     check(simple(blobs(), gradient_opacity(prop(200.0, 1000.0, 0.3, shade=shade))))
@@ -792,3 +797,30 @@ def test_four_dependent_components_projection(blend):
         check(imgs, ref="gpu")
     else:
         check(imgs)
+
+
+# ---------------------------------------------------------------- flat insides
+@pytest.mark.parametrize("edge, light", [(1.0, "head"), (1.0, "side"), (3.0, "side")])
+def test_flat_insides_are_shaded_as_fp_shades_them(edge, light):
+    # A ball whose inside is constant (a segmentation, a label map, a
+    # saturated CT value) behind an edge `edge` voxels wide. Its central
+    # differences vanish inside; FP takes those voxels' normals from 2, then
+    # 3 voxels away. Without that rule the shaded image was 0.74-0.86x FP's
+    # brightness (1-voxel edge), and sharp-edged phantoms darker still.
+    z, y, x = np.mgrid[0:36, 0:40, 0:48].astype(np.float32)
+    d = np.sqrt((x - 24) ** 2 + (y - 20) ** 2 + (z - 18) ** 2)
+    a = 1000.0 * np.clip((13.0 - d) / edge + 0.5, 0.0, 1.0)
+    image = F.volume_from_array(a.astype(np.float32))
+    p = prop(0.0, 1000.0, max_opacity=0.3, shade=True)
+
+    def lights(ren):
+        if light == "side":
+            from vtkmodules.vtkRenderingCore import vtkLight
+            l = vtkLight()
+            l.SetLightTypeToSceneLight()
+            l.SetPositional(0)
+            l.SetFocalPoint(24.0, 20.0, 18.0)
+            l.SetPosition(124.0, -30.0, 18.0)
+            ren.AddLight(l)
+
+    check(simple(image, p, lights=lights if light == "side" else None))
