@@ -18,11 +18,12 @@ set(private_headers
   SlitLightPrepared.h
   SlitLightReslice.h
   SlitLightShader.h
-  SlitLightSimd.h)
+  SlitLightSimd.h
+  SlitLightStreaming.h)
 
 vtk_module_add_module(SlitLight::vtkSlitLight
   CLASSES ${classes}
-  SOURCES SlitLightChecks.cxx SlitLightGeometry.cxx SlitLightReslice.cxx SlitLightTables.cxx
+  SOURCES SlitLightChecks.cxx SlitLightGeometry.cxx SlitLightReslice.cxx SlitLightStreaming.cxx SlitLightTables.cxx
   PRIVATE_HEADERS ${private_headers})
 vtk_module_link(SlitLight::vtkSlitLight PRIVATE glm::glm)
 # GLM's aligned vec4 in SSE registers where the processor has them

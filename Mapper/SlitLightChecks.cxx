@@ -114,11 +114,12 @@ std::string MessageOf(const std::string& text)
 }
 }
 
-std::string UpdateSource(vtkAlgorithm* source, int port)
+std::string UpdateSource(vtkAlgorithm* source, int port, bool informationOnly)
 {
   vtkNew<FirstError> errors;
   const unsigned long tag = source->AddObserver(vtkCommand::ErrorEvent, errors);
-  const bool ok = source->GetExecutive()->Update(port) != 0;
+  vtkExecutive* executive = source->GetExecutive();
+  const bool ok = (informationOnly ? executive->UpdateInformation() : executive->Update(port)) != 0;
   source->RemoveObserver(tag);
   if (ok && errors->Message.empty() && source->GetErrorCode() == 0)
   {

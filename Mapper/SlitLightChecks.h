@@ -26,9 +26,10 @@ constexpr double kMinSpacing = 1e-18, kMaxSpacing = 1e36, kMaxVoxelsFromOrigin =
 /// How many volume diagonals the camera may stand from the volume.
 constexpr double kMaxCameraDiagonals = 1e12;
 
-/// Updates output `port` of the input's source; its failure (it returned
-/// failure or reported an error, which is caught, not printed), or "".
-std::string UpdateSource(vtkAlgorithm* source, int port);
+/// Updates output `port` of the input's source (informationOnly: its
+/// information, not its data); its failure (it returned failure or
+/// reported an error, which is caught, not printed), or "".
+std::string UpdateSource(vtkAlgorithm* source, int port, bool informationOnly = false);
 /// Why the renderer's width x height pixels cannot be rendered (no window,
 /// a zero window, a viewport that is not finite or not within [0, 1]), or "".
 std::string RendererSizeProblem(vtkRenderer* ren, int width, int height);

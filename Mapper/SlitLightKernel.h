@@ -820,6 +820,21 @@ public:
     return ahead > 0.0 && ahead >= side;
   }
 
+  /// The slices [lo, hi] row j reads at a native view (not tilted, not
+  /// perspective): its plane's two and one more on each side for the
+  /// central differences (streaming loads just those); false: none.
+  bool RowSlices(int j, int& lo, int& hi) const
+  {
+    detail::Plane plane;
+    if (!this->PlaneAt(view.origin.z + j * view.rowStep.z, plane))
+    {
+      return false;
+    }
+    lo = std::max(plane.k0 - 1, 0);
+    hi = std::min(plane.k1 + 1, vol->dims[2] - 1);
+    return true;
+  }
+
 private:
   int DepthCount() const
   {

@@ -7,6 +7,7 @@
 #include "SlitLightKernel.h"
 #include "SlitLightPrepared.h"
 #include "SlitLightReslice.h"
+#include "SlitLightStreaming.h"
 #include "SlitLightTables.h"
 #include "SlitLightVolumePrep.h"
 
@@ -31,6 +32,7 @@
 #include "vtkRenderer.h"
 #include "vtkSMPThreadLocal.h"
 #include "vtkSMPTools.h"
+#include "vtkStreamingDemandDrivenPipeline.h"
 #include "vtkTimerLog.h"
 #include "vtkVolume.h"
 #include "vtkVolumeProperty.h"
@@ -87,6 +89,26 @@ private:
 #endif
 };
 
+/// Renders the listed image rows in parallel (a streamed slab's).
+struct RowListFunctor
+{
+  const slitlight::Renderer* renderer;
+  float* rgba;
+  const std::vector<int>* rows = nullptr;
+  vtkSMPThreadLocal<slitlight::Scratch> scratch;
+  void Initialize() {}
+  void operator()(vtkIdType b, vtkIdType e)
+  {
+    FlushDenormals flush;
+    for (vtkIdType n = b; n < e; ++n)
+    {
+      const int j = (*rows)[n];
+      renderer->RenderRows(j, j + 1, rgba, scratch.Local());
+    }
+  }
+  void Reduce() {}
+};
+
 /// Renders image rows in parallel; each thread keeps its scratch arrays.
 struct RowFunctor
 {
@@ -138,6 +160,13 @@ struct vtkSlitLightVolumeMapper::Internals
   std::vector<float> gradientOpacity; // the gradient opacity function's table
   std::array<double, 5> colourKey{};  // what source.colour was built from (UpdateColours)
   slitlight::ComponentPrep components; // several weighted components (UpdateComponents)
+  // Streaming: the one slab alive (densities, Sobel's gradients, empty-space
+  // maps), the range pass's result and what it was found from.
+  slitlight::Prepared slab;
+  std::vector<unsigned char> slabEmpty, slabRun;
+  std::array<double, 4> rangeKey{};
+  double streamedRange[2] = { 0.0, 0.0 };
+  bool streamedBefore = false; // the producer's update extent is a slab's
 
 };
 
@@ -167,12 +196,14 @@ void vtkSlitLightVolumeMapper::ReleaseGraphicsResources(vtkWindow* win)
 
 namespace
 {
+/// Tuples [first, first + n) of the scalars (n < 0: all) normalized into out.
 template <typename T>
 void Normalize(vtkDataArray* scalars, int component, const double window[2], int threads,
-  std::vector<float>& out)
+  std::vector<float>& out, vtkIdType first = 0, vtkIdType n = -1)
 {
-  const vtkIdType n = scalars->GetNumberOfTuples();
-  const T* p = static_cast<const T*>(scalars->GetVoidPointer(0)) + component;
+  n = n < 0 ? scalars->GetNumberOfTuples() - first : n;
+  const T* p = static_cast<const T*>(scalars->GetVoidPointer(0)) + component +
+    first * scalars->GetNumberOfComponents();
   const int stride = scalars->GetNumberOfComponents();
   out.resize(n);
   slitlight::ParallelFor(threads, 0, n, 65536, [&](vtkIdType b, vtkIdType e) {
@@ -354,6 +385,14 @@ struct vtkSlitLightVolumeMapper::FrameState
   bool tilted = false;
   slitlight::Prepared* volume = nullptr; // the source or its reslice
   slitlight::Volume kv;
+  // Streaming: the producer, its whole extent and what its information says.
+  bool streaming = false;
+  vtkAlgorithm* source = nullptr;
+  int port = 0;
+  int whole[6] = { 0, -1, 0, -1, 0, -1 }; // the input's whole extent (in core: its extent)
+  slitlight::InputInfo info;
+  bool failed = false; // a slab could not be read (reported)
+  std::string infoProblem; // the producer's information update failed (UpdateInput reports it)
 };
 
 vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
@@ -374,6 +413,10 @@ vtkImageData* vtkSlitLightVolumeMapper::RenderImage(
   }
   this->RenderSubVolume(f);
   timer->StopTimer();
+  if (f.failed)
+  {
+    return nullptr;
+  }
   this->LastRenderTime = timer->GetElapsedTime();
   return this->Image;
 }
@@ -397,7 +440,7 @@ bool vtkSlitLightVolumeMapper::CheckInput(FrameState& f)
     vtkErrorMacro("No input: connect a vtkImageData to the mapper.");
     return false;
   }
-  if (!this->UpdateInput())
+  if (!this->ChooseStreaming(f) || !(f.streaming ? this->UpdateFirstSlab(f) : this->UpdateInput(f.infoProblem)))
   {
     return false;
   }
@@ -411,6 +454,11 @@ bool vtkSlitLightVolumeMapper::CheckInput(FrameState& f)
   }
   int dims[3];
   f.input->GetDimensions(dims);
+  if (!f.streaming)
+  {
+    f.input->GetExtent(f.whole);
+  }
+  dims[2] = f.streaming ? f.whole[5] - f.whole[4] + 1 : dims[2];
   if (static_cast<double>(dims[0]) * dims[1] * dims[2] > kMaxPoints)
   {
     vtkErrorMacro("The input's dimensions " << dims[0] << " x " << dims[1] << " x " << dims[2]
@@ -425,10 +473,11 @@ bool vtkSlitLightVolumeMapper::CheckInput(FrameState& f)
   f.property = f.vol->GetProperty();
   f.scalars =
     this->SelectScalars(f.input, f.property, f.component, f.dependent, f.sampleDims, f.cells);
-  if (!f.scalars)
+  if (!f.scalars || (f.streaming && !this->CheckStreamable(f)))
   {
     return false;
   }
+  f.sampleDims[2] = dims[2]; // (streaming: the whole extent's slices)
   // The renderer's size in pixels, as VTK computes it (window size x viewport).
   const int* renSize = f.ren->GetVTKWindow() ? f.ren->GetSize() : nullptr;
   f.width = renSize ? renSize[0] : 0;
@@ -509,7 +558,10 @@ bool vtkSlitLightVolumeMapper::SelectWindow(FrameState& f)
   if (!(f.window[1] > f.window[0]))
   {
     // NaN and Inf voxels count as the window's minimum: the window is the finite range.
-    f.scalars->GetFiniteRange(f.window, f.component);
+    if (!this->FiniteRange(f, f.window))
+    {
+      return false;
+    }
     if (!(f.window[0] <= f.window[1]))
     {
       vtkErrorMacro("The scalars have no finite value (their range is NaN): set a density window.");
@@ -531,6 +583,24 @@ bool vtkSlitLightVolumeMapper::UpdateDensities(FrameState& f)
   // the window stand.
   Internals& impl = *this->Impl;
   vtkDataArray* scalars = f.scalars;
+  if (f.streaming)
+  {
+    // No volume in memory: only its shape; the slabs are normalized as they come.
+    std::vector<float>().swap(impl.source.density);
+    std::vector<float>().swap(impl.source.gradient);
+    std::vector<unsigned char>().swap(impl.emptyRadius);
+    std::vector<unsigned char>().swap(impl.slabRadius);
+    std::vector<unsigned char>().swap(impl.nearRadius);
+    std::vector<unsigned char>().swap(impl.runAhead);
+    impl.skipKey = {};
+    impl.runKey = {};
+    ++impl.source.generation;
+    std::copy(f.sampleDims, f.sampleDims + 3, impl.source.dims);
+    impl.source.builtFrom = 0;
+    impl.scalarsUsed = nullptr;
+    impl.reslicedFrom = 0;
+    return true;
+  }
   // (keyed on the input too: two images may share one scalars array)
   if (impl.scalarsUsed == scalars && impl.inputUsed == f.input && impl.componentUsed == f.component &&
     std::equal(f.sampleDims, f.sampleDims + 3, impl.source.dims) &&
@@ -663,8 +733,7 @@ bool vtkSlitLightVolumeMapper::SetUpCamera(FrameState& f)
   }
   // Sample index -> physical: the image's origin, spacing and direction,
   // applied to the structured index, which starts at the extent's start.
-  int extent[6];
-  f.input->GetExtent(extent);
+  const int* extent = f.whole; // (streaming: the whole extent's, not the slab's)
   vtkNew<vtkMatrix4x4> offset;
   for (int a = 0; a < 3; ++a)
   {
@@ -712,10 +781,8 @@ void vtkSlitLightVolumeMapper::SetUpLevelOfDetail(FrameState& f)
   {
     // As the fixed-point mapper: the ivars themselves (no Modified()).
     double spacing[3];
-    int extent[6];
     f.input->GetSpacing(spacing);
-    f.input->GetExtent(extent);
-    this->SampleDistance = this->SpacingAdjustedSampleDistance(spacing, extent);
+    this->SampleDistance = this->SpacingAdjustedSampleDistance(spacing, f.whole);
     this->InteractiveSampleDistance = 2.0 * this->SampleDistance;
   }
   double step = this->SampleDistance > 0.0 ? this->SampleDistance : f.minSpacing / this->SamplesPerVoxel;
@@ -879,6 +946,15 @@ bool vtkSlitLightVolumeMapper::ChoosePlanes(FrameState& f)
   f.volume = &impl.source;
   this->LastRenderWasDirect =
     f.perspective || slitlight::PlaneView(f.frame, impl.source.indexToWorld, impl.source.dims, f.step, f.view);
+  if (f.streaming && (f.perspective || !this->LastRenderWasDirect))
+  {
+    vtkErrorMacro("Streaming renders views about the slice axis only (a parallel camera whose view-up "
+                  "is the input's z axis); this view is "
+      << (f.perspective ? "perspective" : "oblique")
+      << ": turn the view-up to the slice axis and ParallelProjection on, or render in core "
+         "(StreamingMode Off, or a larger MemoryBudget).");
+    return false;
+  }
   // An oblique view is resliced (the paper's remedy), or its tilted planes
   // are sampled in place where one front-to-back pass is exact for the light.
   if (!this->LastRenderWasDirect && !this->ResliceObliqueViews && f.blend == slitlight::Blend::Composite &&
@@ -1004,7 +1080,11 @@ bool vtkSlitLightVolumeMapper::PerSubVolumeInitialization(FrameState& f)
   // it samples (no gradient volume: 12 bytes a voxel); the Sobel operator's
   // 27 voxels are stored.
   const bool sobel = this->GradientEstimator == SOBEL;
-  if (f.needGradients && sobel && (f.volume->gradient.empty() || !f.volume->sobel))
+  if (f.streaming)
+  {
+    // (Sobel's gradients are built per slab: LoadSlab)
+  }
+  else if (f.needGradients && sobel && (f.volume->gradient.empty() || !f.volume->sobel))
   {
     slitlight::ComputeGradients(*f.volume, sobel, this->NumberOfThreads);
   }
@@ -1149,7 +1229,7 @@ void vtkSlitLightVolumeMapper::SetUpGradientOpacity(FrameState& f)
   // The table spans a quarter of the data's range (not the window's); a
   // constant volume has no gradient: the function's value at 0 everywhere.
   double range[2];
-  f.scalars->GetFiniteRange(range, f.component);
+  this->FiniteRange(f, range); // (streaming: found by SelectWindow or cached)
   const double width = range[1] - range[0];
   const int size = width > 0.0 ? 256 : 1;
   std::vector<float>& table = this->Impl->gradientOpacity;
@@ -1220,7 +1300,15 @@ bool vtkSlitLightVolumeMapper::SetUpVolume(FrameState& f)
   kv.nearest = f.property->GetInterpolationType() == VTK_NEAREST_INTERPOLATION;
   kv.gradient = f.needGradients && !volume->gradient.empty() ? volume->gradient.data() : nullptr;
   kv.colour = volume->colour.empty() ? nullptr : volume->colour.data();
-  if (this->EmptySpaceSkipping)
+  if (this->EmptySpaceSkipping && f.streaming)
+  {
+    // (built per slab: LoadSlab; tilted planes' slab maps are not read)
+    kv.blocks[0] = slitlight::BlockCount(volume->dims[0]);
+    kv.blocks[1] = slitlight::BlockCount(volume->dims[1]);
+    kv.runAxis = std::abs(f.view.depthStep.x) > std::abs(f.view.depthStep.y) ? 0 : 1;
+    kv.runSign = f.view.depthStep[kv.runAxis] < 0.0 ? -1 : 1;
+  }
+  else if (this->EmptySpaceSkipping)
   {
     this->UpdateEmptySpace(*volume);
     kv.blocks[0] = slitlight::BlockCount(volume->dims[0]);
@@ -1298,16 +1386,20 @@ void vtkSlitLightVolumeMapper::RenderSubVolume(FrameState& f)
   vtkRenderWindow* renWin = f.ren->GetRenderWindow();
   this->LastRenderAborted = false;
   int done = 0; // rows rendered (each row clears its own pixels first)
-  for (int c = 0; c < chunks && !this->LastRenderAborted; ++c)
+  if (f.streaming)
+  {
+    this->RenderStreamed(f, rows.rgba, done);
+  }
+  for (int c = 0; c < chunks && !this->LastRenderAborted && !f.streaming; ++c)
   {
     const int last = static_cast<int>(static_cast<long long>(ch) * (c + 1) / chunks);
     slitlight::ParallelFor(this->NumberOfThreads, done, last, 1, rows);
     done = last;
     double progress = static_cast<double>(last) / ch;
-    this->InvokeEvent(vtkCommand::ProgressEvent, &progress);
+    this->UpdateProgress(progress);
     this->LastRenderAborted = renWin && c + 1 < chunks && renWin->CheckAbortStatus();
   }
-  // An aborted render leaves the rows it did not reach empty.
+  // An aborted render leaves the rows it did not reach empty (streamed: cleared first).
   std::fill(rows.rgba + 4 * static_cast<size_t>(cw) * done, rows.rgba + 4 * static_cast<size_t>(cw) * ch, 0.0f);
   this->FinishImage(f);
   this->InvokeEvent(vtkCommand::EndEvent, nullptr);
@@ -1678,16 +1770,28 @@ void vtkSlitLightVolumeMapper::PrintSelf(ostream& os, vtkIndent indent)
   os << indent << "LockSampleDistanceToInputSpacing: " << this->LockSampleDistanceToInputSpacing << "\n";
   os << indent << "FinalColorWindow: " << this->FinalColorWindow << "\n";
   os << indent << "FinalColorLevel: " << this->FinalColorLevel << "\n";
+  os << indent << "StreamingMode: "
+     << (this->StreamingMode == STREAMING_ON ? "On" : this->StreamingMode == STREAMING_OFF ? "Off" : "Auto") << "\n";
+  os << indent << "MemoryBudget: " << this->MemoryBudget << "\n";
+  os << indent << "LastRenderStreamed: " << this->LastRenderStreamed << "\n";
+  os << indent << "LastSlabCount: " << this->LastSlabCount << "\n";
 }
 
-bool vtkSlitLightVolumeMapper::UpdateInput()
+bool vtkSlitLightVolumeMapper::UpdateInput(const std::string& earlier)
 {
   // A source that fails (a reader without its file) keeps an old or empty
   // output: an error, never a black image, also while it is not re-run.
   Internals& impl = *this->Impl;
   int port = 0;
   vtkAlgorithm* source = this->GetInputAlgorithm(0, 0, port);
+  if (impl.streamedBefore)
+  {
+    slitlight::RequestWholeExtent(source, port); // (it asked for the last slab)
+    impl.streamedBefore = false;
+  }
+  // (after a failed information update too: the executive's state is then the in-core one's)
   std::string problem = slitlight::UpdateSource(source, port);
+  problem = earlier.empty() ? problem : earlier;
   vtkDataObject* output = source->GetOutputDataObject(port);
   const vtkMTimeType outputTime = output ? output->GetMTime() : 0;
   if (problem.empty() && impl.failedSource == source && impl.failedOutputTime == outputTime)
@@ -1967,4 +2071,262 @@ void vtkSlitLightVolumeMapper::UpdateComponentTables(FrameState& f)
       window[0], window[1], this->LookupTableSize, f.step, this->Shadows != 0, f.shade, false, cp.tables[n]);
   }
   cp.tablesKey = key;
+}
+
+// Streaming (docs/streaming.md, SlitLightStreaming.h).
+
+namespace
+{
+/// MemoryBudget, or half of what the process may still allocate.
+double StreamingBudget(vtkTypeInt64 budget)
+{
+  return budget > 0 ? static_cast<double>(budget) : 0.5 * slitlight::AvailableMemory();
+}
+}
+
+bool vtkSlitLightVolumeMapper::ChooseStreaming(FrameState& f)
+{
+  // From the producer's information alone (nothing read yet): AUTO streams
+  // when the in-core preparation would not fit the budget.
+  f.streaming = false;
+  this->LastRenderStreamed = false;
+  this->LastSlabCount = 0;
+  if (this->StreamingMode == STREAMING_OFF)
+  {
+    return true;
+  }
+  f.source = this->GetInputAlgorithm(0, 0, f.port);
+  f.infoProblem = slitlight::UpdateSource(f.source, f.port, true);
+  f.info = f.infoProblem.empty() ? slitlight::ProducerInformation(f.source, f.port) : slitlight::InputInfo();
+  if (!f.info.known)
+  {
+    return true; // (UpdateInput reports a producer that fails)
+  }
+  std::copy(f.info.whole, f.info.whole + 6, f.whole);
+  const double voxels = (f.whole[1] - f.whole[0] + 1.0) * (f.whole[3] - f.whole[2] + 1.0) *
+    (f.whole[5] - f.whole[4] + 1.0);
+  const double need =
+    voxels * slitlight::BytesPerVoxel(f.info.scalarType, f.info.components, this->GradientEstimator == SOBEL);
+  f.streaming = this->StreamingMode == STREAMING_ON || need > StreamingBudget(this->MemoryBudget);
+  this->LastRenderStreamed = f.streaming;
+  return true;
+}
+
+bool vtkSlitLightVolumeMapper::UpdateFirstSlab(FrameState& f)
+{
+  // The first slice stands for the input in the checks (type, components,
+  // spacing, origin, direction); the geometry is the whole extent's.
+  this->Impl->streamedBefore = true;
+  const std::string problem = slitlight::UpdateSlices(f.source, f.port, f.whole, 0, 0);
+  if (!problem.empty())
+  {
+    vtkErrorMacro(<< problem);
+    return false;
+  }
+  return true;
+}
+
+vtkDataArray* vtkSlitLightVolumeMapper::SlabScalars()
+{
+  int cellFlag = 0;
+  vtkImageData* slab = vtkImageData::SafeDownCast(this->GetInput());
+  return slab ? this->GetScalars(slab, this->ScalarMode, this->ArrayAccessMode, this->ArrayId, this->ArrayName,
+                  cellFlag)
+              : nullptr;
+}
+
+bool vtkSlitLightVolumeMapper::CheckStreamable(FrameState& f)
+{
+  // What a slab of slices renders on its own: one component's point scalars.
+  int extent[6];
+  f.input->GetExtent(extent);
+  std::string problem;
+  if (f.cells)
+  {
+    problem = "cell scalars";
+  }
+  else if (f.dependent)
+  {
+    problem = "dependent components";
+  }
+  else if (f.scalars->GetNumberOfComponents() > 1 &&
+    WeightedComponents(f.property, f.scalars->GetNumberOfComponents(), f.weighted) > 1)
+  {
+    problem = "several weighted components";
+  }
+  else if (extent[0] != f.whole[0] || extent[1] != f.whole[1] || extent[2] != f.whole[2] ||
+    extent[3] != f.whole[3])
+  {
+    problem = "a producer that does not give the whole x and y extent for a slab";
+  }
+  if (problem.empty())
+  {
+    return true;
+  }
+  vtkErrorMacro("Streaming renders one component's point scalars, not " << problem
+                                                                       << ": render in core (StreamingMode Off, or a larger MemoryBudget).");
+  return false;
+}
+
+bool vtkSlitLightVolumeMapper::FiniteRange(FrameState& f, double range[2])
+{
+  if (!f.streaming)
+  {
+    f.scalars->GetFiniteRange(range, f.component);
+    return true;
+  }
+  return this->StreamedRange(f, range);
+}
+
+int vtkSlitLightVolumeMapper::SlabSlices(FrameState& f) const
+{
+  // As many slices as the budget holds (at least a row's four).
+  const double perSlice = (f.whole[1] - f.whole[0] + 1.0) * (f.whole[3] - f.whole[2] + 1.0) *
+    slitlight::BytesPerVoxel(f.scalars->GetDataType(), f.scalars->GetNumberOfComponents(),
+      this->GradientEstimator == SOBEL);
+  const double slices = std::floor(StreamingBudget(this->MemoryBudget) / perSlice);
+  return static_cast<int>(std::min(std::max(slices, 4.0), f.sampleDims[2] + 0.0));
+}
+
+bool vtkSlitLightVolumeMapper::StreamedRange(FrameState& f, double range[2])
+{
+  // The scalars' finite range over every slab, kept while the producer stands.
+  Internals& impl = *this->Impl;
+  const std::array<double, 4> key = { static_cast<double>(reinterpret_cast<uintptr_t>(f.source)),
+    static_cast<double>(f.source->GetMTime()), static_cast<double>(f.component),
+    static_cast<double>(f.sampleDims[2]) };
+  if (key != impl.rangeKey)
+  {
+    double lo = VTK_DOUBLE_MAX, hi = -VTK_DOUBLE_MAX;
+    for (const slitlight::Slab& s : slitlight::TileSlices(f.sampleDims[2], this->SlabSlices(f)))
+    {
+      const std::string problem = slitlight::UpdateSlices(f.source, f.port, f.whole, s.kLo, s.kHi);
+      vtkDataArray* scalars = problem.empty() ? this->SlabScalars() : nullptr;
+      if (!scalars)
+      {
+        vtkErrorMacro(<< (problem.empty() ? std::string("The input lost its scalars while streaming.") : problem));
+        return false;
+      }
+      double r[2];
+      scalars->GetFiniteRange(r, f.component);
+      if (r[0] <= r[1])
+      {
+        lo = std::min(lo, r[0]);
+        hi = std::max(hi, r[1]);
+      }
+    }
+    impl.streamedRange[0] = lo;
+    impl.streamedRange[1] = hi;
+    impl.rangeKey = key;
+    f.scalars = this->SlabScalars(); // (the first slab's array is gone)
+  }
+  range[0] = impl.streamedRange[0];
+  range[1] = impl.streamedRange[1];
+  return true;
+}
+
+bool vtkSlitLightVolumeMapper::LoadSlab(FrameState& f, int kLo, int kHi)
+{
+  // Slices [kLo, kHi] from the producer, normalized, with their Sobel
+  // gradients and empty-space maps; the kernel's pointers put slice k at
+  // k * slice from them (the kernel indexes the whole volume's slices).
+  Internals& impl = *this->Impl;
+  const std::string problem = slitlight::UpdateSlices(f.source, f.port, f.whole, kLo, kHi);
+  vtkImageData* slab = vtkImageData::SafeDownCast(this->GetInput());
+  vtkDataArray* scalars = problem.empty() ? this->SlabScalars() : nullptr;
+  int ext[6] = { 0, -1, 0, -1, 0, -1 };
+  if (slab)
+  {
+    slab->GetExtent(ext);
+  }
+  const vtkIdType slice = static_cast<vtkIdType>(f.sampleDims[0]) * f.sampleDims[1];
+  if (!scalars || ext[0] != f.whole[0] || ext[1] != f.whole[1] || ext[2] != f.whole[2] ||
+    ext[3] != f.whole[3] || ext[4] > f.whole[4] + kLo || ext[5] < f.whole[4] + kHi ||
+    scalars->GetNumberOfTuples() != slice * (ext[5] - ext[4] + 1))
+  {
+    vtkErrorMacro(<< (problem.empty() ? "The input's producer did not give the slices asked for while "
+                                        "streaming: render in core (StreamingMode Off)."
+                                      : problem));
+    return false;
+  }
+  const vtkIdType first = (f.whole[4] + kLo - ext[4]) * slice, n = (kHi - kLo + 1) * slice;
+  switch (scalars->GetDataType())
+  {
+    vtkTemplateMacro(Normalize<VTK_TT>(
+      scalars, f.component, f.window, this->NumberOfThreads, impl.slab.density, first, n));
+  }
+  const float* base = impl.slab.density.data() - kLo * slice;
+  f.kv.density = base;
+  f.kv.gradient = nullptr;
+  if (f.needGradients && this->GradientEstimator == SOBEL)
+  {
+    impl.slab.gradient.resize(3 * n + 1);
+    float* grad = impl.slab.gradient.data() - 3 * kLo * slice;
+    // (a slab's end slices lack a neighbour: no row reads their gradients)
+    const int kb = kLo + (kLo > 0 ? 1 : 0), ke = kHi + (kHi < f.sampleDims[2] - 1 ? 0 : 1);
+    slitlight::ParallelFor(this->NumberOfThreads, kb, ke, 1, [&](vtkIdType b, vtkIdType e) {
+      slitlight::SobelGradient(base, f.sampleDims, grad, static_cast<int>(b), static_cast<int>(e));
+    });
+    f.kv.gradient = grad;
+  }
+  if (this->EmptySpaceSkipping)
+  {
+    const int bx = f.kv.blocks[0], by = f.kv.blocks[1];
+    const vtkIdType perSlice = static_cast<vtkIdType>(bx) * by;
+    impl.slabEmpty.resize(perSlice * (kHi - kLo + 1));
+    impl.slabRun.resize(impl.slabEmpty.size());
+    unsigned char* empty = impl.slabEmpty.data() - kLo * perSlice;
+    unsigned char* run = impl.slabRun.data() - kLo * perSlice;
+    slitlight::ParallelFor(this->NumberOfThreads, kLo, kHi + 1, 4, [&](vtkIdType b, vtkIdType e) {
+      slitlight::EmptyRadius(impl.tables, base, f.sampleDims, static_cast<int>(b), static_cast<int>(e), empty);
+      slitlight::RunAhead(empty, bx, by, f.kv.runAxis, f.kv.runSign, static_cast<int>(b), static_cast<int>(e), run);
+    });
+    f.kv.emptyRadius = empty;
+    f.kv.runAhead = run;
+    f.kv.slabRadius = f.kv.nearRadius = nullptr; // (tilted planes' only)
+  }
+  return true;
+}
+
+void vtkSlitLightVolumeMapper::RenderStreamed(FrameState& f, float* rgba, int& done)
+{
+  // Rows in slabs of the slices they read, in increasing z, one slab alive;
+  // progress after each slab, an abort seen between them.
+  Internals& impl = *this->Impl;
+  const int cw = f.grid.width, ch = f.grid.height;
+  std::fill(rgba, rgba + 4 * static_cast<size_t>(cw) * ch, 0.0f);
+  std::vector<std::array<int, 2>> reads(ch, std::array<int, 2>{ { 1, 0 } });
+  for (int j = 0; j < ch; ++j)
+  {
+    f.kernel.RowSlices(j, reads[j][0], reads[j][1]);
+  }
+  const std::vector<slitlight::Slab> slabs = slitlight::PlanSlabs(reads, this->SlabSlices(f));
+  this->LastSlabCount = static_cast<int>(slabs.size());
+  RowListFunctor rows;
+  rows.renderer = &f.kernel;
+  rows.rgba = rgba;
+  vtkRenderWindow* renWin = f.ren->GetRenderWindow();
+  size_t rendered = 0;
+  for (size_t s = 0; s < slabs.size() && !this->LastRenderAborted; ++s)
+  {
+    const slitlight::Slab& slab = slabs[s];
+    if (slab.kLo <= slab.kHi && !this->LoadSlab(f, slab.kLo, slab.kHi))
+    {
+      f.failed = true;
+      break;
+    }
+    rows.rows = &slab.rows;
+    slitlight::ParallelFor(this->NumberOfThreads, 0, static_cast<vtkIdType>(slab.rows.size()), 1, rows);
+    rendered += slab.rows.size();
+    double progress = static_cast<double>(rendered) / std::max(ch, 1);
+    this->UpdateProgress(progress);
+    this->LastRenderAborted = renWin && s + 1 < slabs.size() && renWin->CheckAbortStatus();
+  }
+  done = ch; // (rows not reached stay cleared)
+  impl.slab = slitlight::Prepared(); // only the producer's last slab stays
+  std::vector<unsigned char>().swap(impl.slabEmpty);
+  std::vector<unsigned char>().swap(impl.slabRun);
+  f.kv.density = nullptr;
+  f.kv.gradient = nullptr;
+  f.kv.emptyRadius = f.kv.runAhead = nullptr;
 }

@@ -388,6 +388,53 @@ public:
   vtkGetMacro(NumberOfThreads, int);
   ///@}
 
+  /// When the volume is streamed slab by slab (docs/streaming.md).
+  enum StreamingModeType
+  {
+    STREAMING_AUTO = 0,
+    STREAMING_ON = 1,
+    STREAMING_OFF = 2
+  };
+
+  ///@{
+  /**
+   * Volumes larger than memory. AUTO (the default) streams when the in-core
+   * preparation (the input, its float densities and empty-space maps, Sobel's
+   * gradients) would exceed MemoryBudget; ON always streams, OFF never.
+   * Streaming asks the input's producer for slabs of slices (UPDATE_EXTENT:
+   * vtkImageReader2, vtkMetaImageReader, vtkXMLImageDataReader read only
+   * those), renders the rows they make and keeps one slab at a time; the
+   * image is the in-core image bit for bit. It renders views about the slice
+   * axis (parallel camera, view-up along the input's z) of one component's
+   * point scalars; other views are refused with an error. Without a
+   * DensityWindow a first pass over the slabs finds the scalars' range.
+   */
+  vtkSetClampMacro(StreamingMode, int, STREAMING_AUTO, STREAMING_OFF);
+  vtkGetMacro(StreamingMode, int);
+  void SetStreamingModeToAuto() { this->SetStreamingMode(STREAMING_AUTO); }
+  void SetStreamingModeToOn() { this->SetStreamingMode(STREAMING_ON); }
+  void SetStreamingModeToOff() { this->SetStreamingMode(STREAMING_OFF); }
+  ///@}
+
+  ///@{
+  /**
+   * The memory budget in bytes for AUTO streaming and for a slab's size; 0
+   * (the default) means half of what the process may still allocate (the
+   * system's available memory, and what its address-space limit leaves).
+   */
+  vtkSetClampMacro(MemoryBudget, vtkTypeInt64, 0, VTK_TYPE_INT64_MAX);
+  vtkGetMacro(MemoryBudget, vtkTypeInt64);
+  ///@}
+
+  ///@{
+  /**
+   * Whether the last render streamed, and in how many slabs (the scalar
+   * range pass not counted).
+   */
+  vtkGetMacro(LastRenderStreamed, bool);
+  vtkGetMacro(LastSlabCount, int);
+  ///@}
+
   /**
    * True when the last image was rendered straight from the input slices;
    * false when the volume was first resliced into the camera's frame.
@@ -443,6 +490,10 @@ protected:
   bool LastRenderWasDirect = true;
   double LastRenderTime = 0.0;
   bool LastRenderAborted = false;
+  int StreamingMode = STREAMING_AUTO;
+  vtkTypeInt64 MemoryBudget = 0;
+  bool LastRenderStreamed = false;
+  int LastSlabCount = 0;
   bool WarnedDirectionalOffPlane = false;
   bool WarnedLights = false;
   bool WarnedLightPosition = false;
@@ -469,8 +520,9 @@ protected:
   ///@{
   /// The steps of those stages.
   bool CheckInput(FrameState& f);
-  /// Updates the input's pipeline; false (with an error) when it failed.
-  bool UpdateInput();
+  /// Updates the input's pipeline; false (with an error) when it failed
+  /// (or when `earlier`, the failure of its information update, is not "").
+  bool UpdateInput(const std::string& earlier);
   /// The volume's matrix, the camera, the property, the mapper's numbers
   /// and clipping planes: one error for the first that cannot be rendered.
   bool CheckScene(FrameState& f);
@@ -507,6 +559,20 @@ protected:
   void UpdateLightDensity(FrameState& f, const double windows[][2]);
   bool SetUpComponents(FrameState& f);
   void UpdateComponentTables(FrameState& f);
+  ///@}
+  ///@{
+  /// Streaming (docs/streaming.md, SlitLightStreaming.h): whether to
+  /// stream, the first slab in place of the whole input, the scalars'
+  /// range over the slabs, the native-view check, and the rows slab by slab.
+  bool ChooseStreaming(FrameState& f);
+  bool UpdateFirstSlab(FrameState& f);
+  bool StreamedRange(FrameState& f, double range[2]);
+  bool FiniteRange(FrameState& f, double range[2]);
+  bool CheckStreamable(FrameState& f);
+  vtkDataArray* SlabScalars();
+  int SlabSlices(FrameState& f) const;
+  bool LoadSlab(FrameState& f, int kLo, int kHi);
+  void RenderStreamed(FrameState& f, float* rgba, int& done);
   ///@}
   /// RenderImage, with running out of memory reported as an error.
   vtkImageData* RenderImageOrError(vtkRenderer* ren, vtkVolume* vol, const float* depth);

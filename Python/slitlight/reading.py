@@ -212,6 +212,33 @@ def available_memory():
     return min(limits) if limits else float("inf")
 
 
+_RAW_TYPES = {"uint8": "UnsignedChar", "int8": "SignedChar", "uint16": "UnsignedShort", "int16": "Short",
+              "uint32": "UnsignedInt", "int32": "Int", "float32": "Float", "float64": "Double"}
+
+
+def raw_reader(path, dims, dtype="uint16", spacing=(1.0, 1.0, 1.0), origin=(0.0, 0.0, 0.0),
+               big_endian=False):
+    """A vtkImageReader2 on a headerless raw volume of dims (x, y, z) voxels of
+    dtype, x fastest. It reads only the slices the pipeline asks for, so the
+    mapper can stream a file larger than memory (docs/streaming.md)."""
+    from vtkmodules.vtkIOImage import vtkImageReader2
+
+    if dtype not in _RAW_TYPES:
+        raise ValueError(f"raw volume {path}: unknown voxel type {dtype} (one of {', '.join(_RAW_TYPES)})")
+    check_regular_file(path)
+    reader = vtkImageReader2()
+    reader.SetFileName(str(path))
+    getattr(reader, f"SetDataScalarTypeTo{_RAW_TYPES[dtype]}")()
+    reader.SetDataByteOrderToBigEndian() if big_endian else reader.SetDataByteOrderToLittleEndian()
+    reader.SetFileDimensionality(3)
+    reader.SetNumberOfScalarComponents(1)
+    reader.SetDataExtent(0, dims[0] - 1, 0, dims[1] - 1, 0, dims[2] - 1)
+    reader.SetDataSpacing(*spacing)
+    reader.SetDataOrigin(*origin)
+    reader.SetHeaderSize(0)
+    return reader
+
+
 def check_allocation(path, dims, nbytes):
     """Raises ValueError when the reader would need more memory than there is
     (it aborts in std::bad_alloc instead of failing)."""

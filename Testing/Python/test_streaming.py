@@ -1,0 +1,152 @@
+"""Streaming (issue 16, docs/streaming.md): a volume read slab by slab through
+the pipeline renders the in-core image bit for bit.
+
+A tiny MemoryBudget forces streaming on a small raw volume read by
+vtkImageReader2 (which reads only the slices asked for); each case renders
+the same scene in core (StreamingMode Off) and streamed, and the two float
+images must be equal to the bit."""
+import numpy as np
+import pytest
+from vtkmodules.util.numpy_support import vtk_to_numpy
+from vtkmodules.vtkCommonCore import vtkCommand
+from vtkmodules.vtkRenderingCore import vtkVolume
+
+from slitlight import reading, scenes
+from slitlight.vtkSlitLight import vtkSlitLightVolumeMapper
+
+DIMS = (48, 40, 37)
+WINDOW = scenes.PHANTOM_SOFT_TISSUE
+
+
+@pytest.fixture(scope="module")
+def raw(tmp_path_factory):
+    """The phantom as a raw uint16 file (x fastest), and its image."""
+    img = scenes.phantom(dims=DIMS, spacing=(2.0, 2.0, 2.5))
+    path = tmp_path_factory.mktemp("stream") / "phantom.raw"
+    vtk_to_numpy(img.GetPointData().GetScalars()).astype(np.uint16).tofile(path)
+    return path, img
+
+
+def scene(raw, mode, budget=1, azimuth=0.0, elevation=0.0, light=None, shadows=True, window=WINDOW,
+          size=(96, 84), configure=None):
+    path, img = raw
+    reader = reading.raw_reader(path, DIMS, "uint16", spacing=img.GetSpacing())
+    prop, _ = scenes.paper_property(WINDOW)
+    mapper = vtkSlitLightVolumeMapper()
+    mapper.SetInputConnection(reader.GetOutputPort())
+    vol = vtkVolume()
+    vol.SetMapper(mapper)
+    vol.SetProperty(prop)
+    ren, win = scenes.make_renderer(*size)
+    scenes.look_at_volume(ren, img, azimuth, elevation)
+    if light is not None:
+        scenes.add_light(ren, position=light)
+    else:
+        scenes.add_light(ren, direction=(0.4, 1.0, 0.0))
+    mapper.SetShadows(1 if shadows else 0)
+    mapper.SetStreamingMode(mode)
+    mapper.SetMemoryBudget(budget)
+    if window is not None:
+        mapper.SetDensityWindow(*window)
+    if configure:
+        configure(mapper, vol, ren)
+    return mapper, vol, ren, win, reader
+
+
+def render(raw, mode, **kw):
+    mapper, vol, ren, win, reader = scene(raw, mode, **kw)
+    out = mapper.RenderToImage(ren, vol)
+    assert out is not None
+    return vtk_to_numpy(out.GetPointData().GetScalars()).copy(), mapper, reader
+
+
+def assert_same(raw, **kw):
+    core, m_core, _ = render(raw, vtkSlitLightVolumeMapper.STREAMING_OFF, **kw)
+    streamed, m, reader = render(raw, vtkSlitLightVolumeMapper.STREAMING_AUTO, **kw)
+    assert not m_core.GetLastRenderStreamed()
+    assert m.GetLastRenderStreamed() and m.GetLastSlabCount() > 5, "the tiny budget must stream in many slabs"
+    assert core.max() > 0.05, "the scene must show something"
+    # the same bits: every float a row reads is the same float
+    assert np.array_equal(core, streamed), f"max difference {np.abs(core - streamed).max()}"
+    # only the last slab is in the reader's output
+    ext = reader.GetOutput().GetExtent()
+    assert ext[5] - ext[4] + 1 < DIMS[2] // 2
+    return m
+
+
+@pytest.mark.parametrize("azimuth", [0.0, 30.0, -75.0, 150.0, 180.0])
+@pytest.mark.parametrize("shadows", [True, False])
+def test_streamed_equals_in_core_about_the_slice_axis(raw, azimuth, shadows):
+    assert_same(raw, azimuth=azimuth, shadows=shadows)
+
+
+def test_streamed_equals_in_core_with_a_light_at_the_side(raw):
+    # a positional light beside the volume: the light field is swept in each plane
+    assert_same(raw, azimuth=20.0, light=(-150.0, 40.0, 46.0))
+
+
+@pytest.mark.parametrize("name, configure", [
+    ("pixel planes", lambda m, v, r: m.SetPlaneSamplingToPixels()),
+    ("sobel", lambda m, v, r: m.SetGradientEstimatorToSobel()),
+    ("maximum intensity", lambda m, v, r: m.SetBlendModeToMaximumIntensity()),
+    ("no empty-space skipping", lambda m, v, r: m.EmptySpaceSkippingOff()),
+    ("nearest", lambda m, v, r: v.GetProperty().SetInterpolationTypeToNearest()),
+    ("cropped", lambda m, v, r: (m.CroppingOn(), m.SetCroppingRegionPlanes(10, 80, 0, 70, 20, 70),
+                                 m.SetCroppingRegionFlagsToSubVolume())),
+    ("upside down", lambda m, v, r: r.GetActiveCamera().SetViewUp(0.0, 0.0, -1.0)),
+])
+def test_streamed_equals_in_core_across_settings(raw, name, configure):
+    assert_same(raw, azimuth=40.0, configure=configure)
+
+
+def test_default_window_is_found_over_the_slabs(raw):
+    # no DensityWindow: a first pass over the slabs finds the scalars' range
+    core, _, _ = render(raw, vtkSlitLightVolumeMapper.STREAMING_OFF, window=None)
+    streamed, m, _ = render(raw, vtkSlitLightVolumeMapper.STREAMING_ON, window=None)
+    assert m.GetLastRenderStreamed()
+    assert np.array_equal(core, streamed)
+
+
+def test_auto_streams_only_beyond_the_budget(raw):
+    _, m, reader = render(raw, vtkSlitLightVolumeMapper.STREAMING_AUTO, budget=0)
+    assert not m.GetLastRenderStreamed() and m.GetLastSlabCount() == 0
+    ext = reader.GetOutput().GetExtent()
+    assert ext[5] - ext[4] + 1 == DIMS[2]
+
+
+def test_in_core_after_streaming_reads_the_whole_volume_again(raw):
+    mapper, vol, ren, win, reader = scene(raw, vtkSlitLightVolumeMapper.STREAMING_ON, azimuth=10.0)
+    streamed = vtk_to_numpy(mapper.RenderToImage(ren, vol).GetPointData().GetScalars()).copy()
+    mapper.SetStreamingModeToOff()
+    core = vtk_to_numpy(mapper.RenderToImage(ren, vol).GetPointData().GetScalars()).copy()
+    assert not mapper.GetLastRenderStreamed()
+    ext = reader.GetOutput().GetExtent()
+    assert ext[5] - ext[4] + 1 == DIMS[2]
+    assert np.array_equal(core, streamed)
+    mapper.SetStreamingModeToOn()
+    again = vtk_to_numpy(mapper.RenderToImage(ren, vol).GetPointData().GetScalars()).copy()
+    assert np.array_equal(again, streamed)
+
+
+def test_views_off_the_slice_axis_are_refused_with_the_remedy(raw):
+    errors = []
+    for elevation, perspective in ((30.0, False), (0.0, True)):
+        mapper, vol, ren, win, _ = scene(raw, vtkSlitLightVolumeMapper.STREAMING_ON, elevation=elevation)
+        ren.GetActiveCamera().SetParallelProjection(0 if perspective else 1)
+        with reading.caught_messages(mapper) as messages:
+            assert mapper.RenderToImage(ren, vol) is None
+        errors.append(reading.best_error(messages))
+    for e in errors:
+        assert "Streaming renders views about the slice axis only" in e and "StreamingMode Off" in e
+    assert "oblique" in errors[0] and "perspective" in errors[1]
+
+
+def test_progress_rises_monotonically_to_one(raw):
+    for mode in (vtkSlitLightVolumeMapper.STREAMING_ON, vtkSlitLightVolumeMapper.STREAMING_OFF):
+        mapper, vol, ren, win, _ = scene(raw, mode, azimuth=25.0)
+        seen = []
+        mapper.AddObserver(vtkCommand.ProgressEvent, lambda o, e: seen.append(o.GetProgress()))
+        assert mapper.RenderToImage(ren, vol) is not None
+        assert len(seen) >= (5 if mode == vtkSlitLightVolumeMapper.STREAMING_ON else 2)
+        assert all(b > a for a, b in zip(seen, seen[1:])), seen
+        assert 0.0 < seen[0] and seen[-1] == 1.0
