@@ -2077,10 +2077,12 @@ void vtkSlitLightVolumeMapper::UpdateComponentTables(FrameState& f)
 
 namespace
 {
-/// MemoryBudget, or half of what the process may still allocate.
+/// MemoryBudget, or a quarter of what the process may still allocate (the
+/// rest for the first frame's threads, the pipeline's copies and the image:
+/// half failed under a 52 MB address-space allowance, the threads' stacks).
 double StreamingBudget(vtkTypeInt64 budget)
 {
-  return budget > 0 ? static_cast<double>(budget) : 0.5 * slitlight::AvailableMemory();
+  return budget > 0 ? static_cast<double>(budget) : 0.25 * slitlight::AvailableMemory();
 }
 }
 

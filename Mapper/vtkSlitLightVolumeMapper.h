@@ -419,7 +419,7 @@ public:
   ///@{
   /**
    * The memory budget in bytes for AUTO streaming and for a slab's size; 0
-   * (the default) means half of what the process may still allocate (the
+   * (the default) means a quarter of what the process may still allocate (the
    * system's available memory, and what its address-space limit leaves).
    */
   vtkSetClampMacro(MemoryBudget, vtkTypeInt64, 0, VTK_TYPE_INT64_MAX);
