@@ -1,5 +1,5 @@
 # The pure-Python part of the slitlight package goes beside the wrapped module.
-set(slitlight_py __init__.py __main__.py cli.py reading.py scenes.py quality.py)
+set(slitlight_py __init__.py __main__.py cli.py reading.py scenes.py quality.py progress.py)
 foreach (f IN LISTS slitlight_py)
   configure_file("${CMAKE_CURRENT_SOURCE_DIR}/slitlight/${f}"
     "${CMAKE_BINARY_DIR}/${SLITLIGHT_PYTHON_DESTINATION}/slitlight/${f}" COPYONLY)

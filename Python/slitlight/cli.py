@@ -15,6 +15,7 @@ import os
 import sys
 import warnings
 
+from .progress import progress_bar
 from .quality import PRESETS, apply_preset
 from .reading import VolumeWarning, best_error, caught_messages, not_regular, warnings_of
 
@@ -370,7 +371,7 @@ def render_command(args):
 
     ren, win, vol, mapper = build_scene(args)
     width, height = args.size
-    with caught_messages(mapper) as messages:
+    with progress_bar(mapper), caught_messages(mapper) as messages:  # (a bar only on a terminal)
         result = mapper.RenderToImage(ren, vol)
     if result is None:
         reason = best_error(messages)

@@ -476,3 +476,45 @@ def test_several_components_need_component(tmp_path):
     assert (render(tmp_path, "c1.png", tmp_path / "four.mhd", "--component", "1").max(axis=2) > 10).mean() > 0.1
     line = assert_one_error_line(run_cli("render", tmp_path / "four.mhd", "--component", "4", "-o", tmp_path / "x.png"))
     assert "--component 0..3" in line, line
+
+
+# --- progress ----------------------------------------------------------------
+
+
+def test_no_progress_bar_when_stderr_is_not_a_terminal(tmp_path):
+    result = run_cli("render", "-o", tmp_path / "p.png", "--size", "96", "80")
+    assert result.returncode == 0, result.stderr
+    assert result.stderr == "", f"something extra on a non-terminal stderr: {result.stderr!r}"
+    assert WROTE.match(result.stdout.strip()), result.stdout
+
+
+def test_progress_bar_on_a_terminal_rises_to_100_and_is_cleared(tmp_path):
+    import pty
+
+    out = tmp_path / "p.png"
+    leader, follower = pty.openpty()
+    try:
+        p = subprocess.run([sys.executable, "-m", "slitlight", "render", "-o", str(out), "--size", "96", "80"],
+                           stdout=subprocess.PIPE, stderr=follower, text=True, timeout=300, env=dict(os.environ))
+        os.close(follower)
+        follower = None
+        chunks = []
+        while True:
+            try:
+                data = os.read(leader, 65536)
+            except OSError:  # (the follower closed: EIO)
+                break
+            if not data:
+                break
+            chunks.append(data)
+    finally:
+        os.close(leader)
+        if follower is not None:
+            os.close(follower)
+    assert p.returncode == 0
+    text = b"".join(chunks).decode()
+    bars = [b for b in text.split("\r") if b.startswith("rendering [")]
+    percents = [int(b.rstrip("%").split()[-1]) for b in bars]
+    assert len(percents) >= 2 and percents[-1] == 100, text
+    assert percents == sorted(percents)
+    assert text.endswith("\r") and "slitlight: " not in text, "the bar is cleared and nothing else is printed"
