@@ -603,15 +603,18 @@ struct Emitter
   /// Adds the sample to view ray `ray`, its reflection (shading on)
   /// worked out later in Flush; the view ray's transmittance is updated
   /// now, so that termination sees it at once.
-  /// Returns the sample's gradient opacity factor (1 without).
+  /// Returns the sample's gradient opacity factor (1 without). scale
+  /// multiplies the opacity and all the sample returns (a perspective
+  /// ray's step is longer than the tables' by its slope).
   template <typename Acc, typename Look>
   SLITLIGHT_INLINE float Defer(LitBatch<Acc>& b, std::vector<ViewRay<Acc>>& rays, int ray, int idx,
-    float incident, const Look& look, const typename Look::Cell& c, float u, float t) const
+    float incident, const Look& look, const typename Look::Cell& c, float u, float t,
+    float scale = 1.0f) const
   {
     ViewRay<Acc>& r = rays[ray];
     const bool gradient = go || (H != Shading::Off && (incident > 0.0f || fill));
     const vec4a g = gradient ? look.Gradient(c) : vec4a(0.0f);
-    const float factor = go ? this->OpacityFactor(g) : 1.0f;
+    const float factor = (go ? this->OpacityFactor(g) : 1.0f) * scale;
     if (H == Shading::Off)
     {
       if (look.c0)

@@ -436,6 +436,8 @@ template <Sampling S>
 struct SliceLookup; // SlitLightComposite.h
 template <Incident I, Shading H, bool Positional>
 struct Emitter;
+template <Shading H, bool Positional>
+struct Shader; // SlitLightShader.h
 struct Entries;
 
 /// A view ray's colour and transmittance (ABSORP_PATH2), in Acc precision.
@@ -455,6 +457,15 @@ struct Scratch
   std::vector<int> index;                 // general case: the samples' table entries (-1: nothing there)
   std::vector<float> field;               // general case: light reaching each sample
   std::vector<int> colFirst, colLast;     // depth samples inside the volume, per column
+  // Perspective: the samples the view rays reach that hold something, column
+  // by column (column i's from fanStart[i]), and the light reaching each.
+  struct FanSample
+  {
+    int k, idx; // depth sample, table entry
+  };
+  std::vector<FanSample> fanSamples;
+  std::vector<int> fanStart;
+  std::vector<float> fanLight;
   std::vector<detail::ViewRay<float>> viewRaysFloat;
   std::vector<detail::ViewRay<double>> viewRaysDouble;
 };
@@ -913,9 +924,14 @@ private:
       {
         this->FanProject(fan, out, s);
       }
+      else if (opt.exactPow || comps || vol->nearest)
+      {
+        // DoublePrecision's reference: every sample set up on its own, in double.
+        opt.shade ? this->FanRow<true>(fan, out, s) : this->FanRow<false>(fan, out, s);
+      }
       else
       {
-        opt.shade ? this->FanRow<true>(fan, out, s) : this->FanRow<false>(fan, out, s);
+        this->FanFast(fan, out, s);
       }
       return;
     }
@@ -1291,6 +1307,40 @@ private:
   template <bool Shade>
   void FanRow(const Fan& fan, float* out, Scratch& s) const;
 
+  /// How a perspective row is lit (FanLightSetUp): by a bundle crossing
+  /// its samples, or swept on a grid of nU columns from uLo, spacing apart.
+  struct FanLight
+  {
+    bool single = true;
+    double uLo = 0.0, uHi = 0.0, spacing = 1.0;
+    int nU = 0;
+  };
+  FanLight FanLightSetUp(const Fan& fan, Scratch& s) const;
+  float FanGridLight(const FanLight& fl, const Scratch& s, int k, double u) const;
+
+  /// Column i of a perspective row in index coordinates: sample k at
+  /// p0 + k step; L = sqrt(1 + slope^2), its path per unit of t.
+  struct FanColumn
+  {
+    glm::vec3 p0, step;
+    double slope, L;
+  };
+  FanColumn FanColumnOf(const Fan& fan, int i) const;
+
+  /// A perspective row, composite, in three passes (SlitLightFan.h): the
+  /// view rays, the light reaching what they see, then its light.
+  void FanFast(const Fan& fan, float* out, Scratch& s) const;
+  template <Shading H, bool Positional, typename Acc>
+  void FanPasses(const Fan& fan, float* out, Scratch& s) const;
+  template <typename E>
+  void FanViewPass(const Fan& fan, const E& em, Scratch& s) const;
+  void FanLightPass(const Fan& fan, Scratch& s) const;
+  template <Shading H, bool Positional, typename Acc>
+  void FanComposite(const Fan& fan, detail::Emitter<Incident::Swept, H, Positional>& em, Scratch& s) const;
+  template <Shading H, bool Positional>
+  void FanColumnShader(const FanPlane& f, const FanColumn& col, detail::Shader<H, Positional>& shader,
+    FillLights& colFill) const;
+
   /// A perspective row, projection blend modes (SlitLightProjection.h).
   void FanProject(const Fan& fan, float* out, Scratch& s) const;
 
@@ -1323,6 +1373,7 @@ private:
 
 #include "SlitLightComposite.h"   // Renderer's front-to-back pass
 #include "SlitLightPerspective.h" // Renderer's perspective rows
+#include "SlitLightFan.h"         // Renderer's perspective rows, composite, fast
 #include "SlitLightProjection.h"  // Renderer's blend modes other than composite
 #include "SlitLightComponents.h"  // Renderer's several weighted components
 

@@ -180,6 +180,80 @@ inline bool Renderer::FanSetUp(int j, Fan& fan, Scratch& s) const
   return iLo <= iHi;
 }
 
+/// The light of a perspective row (shadows on): a bundle of rays crossing
+/// the row's samples at most one far column apart when one front-to-back
+/// pass can carry it (fl.single); else (a light beside, inside or behind)
+/// the light reaching the plane swept out from the slit first on a
+/// Cartesian grid of the plane (columns `spacing` apart, the same depth
+/// rows) into s.field, as in a parallel view, to be read at each sample
+/// (FanGridLight).
+inline Renderer::FanLight Renderer::FanLightSetUp(const Fan& fan, Scratch& s) const
+{
+  const FanPlane& f = fan.f;
+  FanLight fl;
+  const double sLo = f.slope0 + fan.iLo * f.slopeStep, sHi = f.slope0 + fan.iHi * f.slopeStep;
+  fl.uLo = std::min(sLo * f.tMin, sLo * f.tMax);
+  fl.uHi = std::max(sHi * f.tMin, sHi * f.tMax);
+  fl.spacing = std::max(f.slopeStep * f.tMax, 1e-12);
+  fl.single = this->FanSinglePass(f);
+  fl.nU = fl.single ? 0 : static_cast<int>(std::ceil((fl.uHi - fl.uLo) / fl.spacing)) + 1;
+  if (!opt.shadows)
+  {
+    return fl;
+  }
+  if (!fl.single)
+  {
+    Renderer grid = *this;
+    grid.view.persp.enabled = false;
+    grid.view.width = fl.nU;
+    grid.view.du = fl.spacing;
+    grid.view.tMin = f.tMin;
+    grid.view.tMax = f.tMin + (fan.nT - 1) * view.dt;
+    grid.view.colStep = fl.spacing * fan.rIdx;
+    grid.view.depthStep = fan.tIdx;
+    grid.light = f.light;
+    grid.light.position.x -= fl.uLo;
+    detail::Plane tilted;
+    tilted.vol = vol;
+    tilted.free = true;
+    detail::SliceLookup<Sampling::Free> look;
+    look.SetUp(tilted);
+    s.field.assign(static_cast<size_t>(fan.nT) * fl.nU, 1.0f);
+    grid.SweepLight(look, fan.eye + fl.uLo * fan.rIdx, fan.nT, 0, fl.nU - 1, s);
+  }
+  else if (f.light.positional)
+  {
+    const double uL = f.light.position.x, tL = f.light.position.y;
+    double lo = VTK_SLIT_INF, hi = -VTK_SLIT_INF;
+    for (double t : { f.tMin, f.tMax })
+    {
+      for (double u : { fl.uLo, fl.uHi })
+      {
+        lo = std::min(lo, (u - uL) / (t - tL));
+        hi = std::max(hi, (u - uL) / (t - tL));
+      }
+    }
+    s.rays.Diverging(tL, uL, lo, hi, f.tMax, fl.spacing, { f.tMin, fl.uLo, 0.5 * (fl.uLo + fl.uHi) });
+  }
+  else
+  {
+    s.rays.Parallel(f.light.direction.x / f.light.direction.y, f.tMin, f.tMax, fl.uLo, fl.uHi, fl.spacing);
+  }
+  return fl;
+}
+
+/// The swept light (FanLightSetUp, not single) at depth row k, u along the row.
+inline float Renderer::FanGridLight(const FanLight& fl, const Scratch& s, int k, double u) const
+{
+  const int nU = fl.nU;
+  const double c = std::min(std::max((u - fl.uLo) / fl.spacing, 0.0), nU - 1.0);
+  const int c0 = std::min(static_cast<int>(c), std::max(nU - 2, 0));
+  const int c1 = std::min(c0 + 1, nU - 1);
+  const float fr = static_cast<float>(c - c0);
+  const float* row = &s.field[static_cast<size_t>(k) * nU];
+  return row[c0] + (row[c1] - row[c0]) * fr;
+}
+
 /// A perspective row: section 3.3's front-to-back pass over a plane
 /// through the eye. The samples of column i at depth t lie on its ray,
 /// u = (slope0 + i slopeStep) t; the light rays are followed as in a
@@ -206,74 +280,13 @@ void Renderer::FanRow(const Fan& fan, float* out, Scratch& s) const
   s.viewT.assign(w, 1.0f);
   s.color.assign(3 * static_cast<size_t>(w), 0.0f);
 
-  // ABSORP_PATH1: rays covering the row's samples, at most one far column apart.
+  // ABSORP_PATH1: rays covering the row's samples, or the light swept over a grid.
   RayBundle& rays = s.rays;
-  const double sLo = f.slope0 + iLo * f.slopeStep, sHi = f.slope0 + iHi * f.slopeStep;
-  const double uLo = std::min(sLo * f.tMin, sLo * f.tMax), uHi = std::max(sHi * f.tMin, sHi * f.tMax);
-  const double spacing = std::max(f.slopeStep * f.tMax, 1e-12);
-  // A light the front-to-back pass cannot carry (beside, inside, behind):
-  // the light reaching the plane is first swept out from the slit on a
-  // Cartesian grid of the plane (columns `spacing` apart, the same depth
-  // rows), as in a parallel view, then read at each sample.
-  const bool single = this->FanSinglePass(f);
-  const int nU = single ? 0 : static_cast<int>(std::ceil((uHi - uLo) / spacing)) + 1;
-  if (opt.shadows && !single)
-  {
-    Renderer grid = *this;
-    grid.view.persp.enabled = false;
-    grid.view.width = nU;
-    grid.view.du = spacing;
-    grid.view.tMin = f.tMin;
-    grid.view.tMax = f.tMin + (nT - 1) * dt;
-    grid.view.colStep = spacing * rIdx;
-    grid.view.depthStep = tIdx;
-    grid.light = f.light;
-    grid.light.position.x -= uLo;
-    detail::Plane tilted;
-    tilted.vol = vol;
-    tilted.free = true;
-    detail::SliceLookup<Sampling::Free> look;
-    look.SetUp(tilted);
-    s.field.assign(static_cast<size_t>(nT) * nU, 1.0f);
-    grid.SweepLight(look, eye + uLo * rIdx, nT, 0, nU - 1, s);
-  }
+  const FanLight fl = this->FanLightSetUp(fan, s);
+  const bool single = fl.single;
   auto lightAt = [&](int k, double u, double t) {
-    if (!opt.shadows)
-    {
-      return 1.0f;
-    }
-    if (single)
-    {
-      return rays.Light(t, u);
-    }
-    const double c = std::min(std::max((u - uLo) / spacing, 0.0), nU - 1.0);
-    const int c0 = std::min(static_cast<int>(c), std::max(nU - 2, 0));
-    const int c1 = std::min(c0 + 1, nU - 1);
-    const float fr = static_cast<float>(c - c0);
-    const float* row = &s.field[static_cast<size_t>(k) * nU];
-    return row[c0] + (row[c1] - row[c0]) * fr;
+    return !opt.shadows ? 1.0f : (single ? rays.Light(t, u) : this->FanGridLight(fl, s, k, u));
   };
-  if (opt.shadows && single)
-  {
-    if (f.light.positional)
-    {
-      const double uL = f.light.position.x, tL = f.light.position.y;
-      double lo = VTK_SLIT_INF, hi = -VTK_SLIT_INF;
-      for (double t : { f.tMin, f.tMax })
-      {
-        for (double u : { uLo, uHi })
-        {
-          lo = std::min(lo, (u - uL) / (t - tL));
-          hi = std::max(hi, (u - uL) / (t - tL));
-        }
-      }
-      rays.Diverging(tL, uL, lo, hi, f.tMax, spacing, { f.tMin, uLo, 0.5 * (uLo + uHi) });
-    }
-    else
-    {
-      rays.Parallel(f.light.direction.x / f.light.direction.y, f.tMin, f.tMax, uLo, uHi, spacing);
-    }
-  }
 
   detail::Plane plane;
   const float term = opt.termination;
