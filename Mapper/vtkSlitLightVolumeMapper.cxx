@@ -480,7 +480,12 @@ bool vtkSlitLightVolumeMapper::CheckInput(FrameState& f)
   {
     return false;
   }
-  f.sampleDims[2] = dims[2]; // (streaming: the whole extent's slices)
+  if (f.streaming)
+  {
+    // The whole extent's slices, not the first slab's (cell data is refused
+    // by CheckStreamable: these are point slices).
+    f.sampleDims[2] = dims[2];
+  }
   // The renderer's size in pixels, as VTK computes it (window size x viewport).
   const int* renSize = f.ren->GetVTKWindow() ? f.ren->GetSize() : nullptr;
   f.width = renSize ? renSize[0] : 0;

@@ -277,3 +277,39 @@ def test_additive_in_perspective_grows_with_each_rays_path_length():
     assert path.max() / path.min() > 1.25
     np.testing.assert_allclose(img[..., 3], -math.log(0.99) * path, rtol=1e-2)
     np.testing.assert_allclose(img[..., 0], img[..., 3], rtol=1e-5)  # white: the sum of opacity x colour
+
+
+@pytest.mark.parametrize("light", ["headlight", "dir45", "side", "behind"])
+@pytest.mark.parametrize("specular", [0.0, 0.4])
+def test_the_fast_perspective_rows_equal_the_per_sample_reference(light, specular):
+    # Perspective composite rows take a fast path (SlitLightFan.h: view rays, then the
+    # light reaching what they see, then shading); DoublePrecision takes the generic rows
+    # that set up every sample on its own, in double. Same model: the images agree.
+    from test_physics import directional
+    from test_vtk_behaviours import blobs, prop
+
+    image = blobs()
+    p = prop(shade=True, max_opacity=0.6, material=(0.1, 0.8, specular, 20.0))
+    ren, win = scenes.make_renderer(120, 100)
+    vol, m = slhelpers.volume_actor(image, p)
+    ren.AddVolume(vol)
+    _keep.append((ren, win, vol, m))
+    perspective_camera(ren, (23.5, 19.5, 17.5), (45.0, -40.0, 35.0), 35.0)
+    if light == "dir45":
+        directional(ren, (-0.7, 0.7, 0.1))
+    elif light != "headlight":
+        from vtkmodules.vtkRenderingCore import vtkLight
+
+        l = vtkLight()
+        l.SetLightTypeToSceneLight()
+        l.SetPositional(1)
+        l.SetConeAngle(180.0)
+        l.SetPosition(*((90.0, 19.5, 17.5) if light == "side" else (10.0, 90.0, 20.0)))
+        l.SetFocalPoint(23.5, 19.5, 17.5)
+        ren.AddLight(l)
+    fast = scenes.image_to_numpy(m.RenderToImage(ren, vol))[..., :3].astype(float).copy()
+    m.SetDoublePrecision(1)
+    ref = scenes.image_to_numpy(m.RenderToImage(ren, vol))[..., :3].astype(float)
+    assert ref.max() > (0.01 if light == "behind" else 0.2)  # (behind: the ambient and the rims)
+    rms = float(np.sqrt(np.mean((fast - ref) ** 2)))
+    assert rms < 2e-3, rms

@@ -491,6 +491,44 @@ def test_cell_data_against_the_gpu_mapper():
     check(render(build, camera=lambda ren, v: scenes.look_at_volume(ren, points, 30.0, 20.0)), ref="gpu", other="fp")
 
 
+
+def as_cells(points):
+    """The same values as cell scalars of a grid one point larger, origin half a voxel back:
+    the cell centres are the points' positions."""
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+
+    cells = vtkImageData()
+    d = points.GetDimensions()
+    cells.SetDimensions(d[0] + 1, d[1] + 1, d[2] + 1)
+    cells.SetOrigin(-0.5, -0.5, -0.5)
+    cells.GetCellData().SetScalars(numpy_to_vtk(vtk_to_numpy(points.GetPointData().GetScalars()).copy(), deep=1))
+    return cells
+
+
+@pytest.mark.parametrize("elevation", [0.0, 20.0])
+def test_cell_data_renders_as_the_same_values_at_the_cell_centres(elevation):
+    # Data filling its box (its top slice seen): a slice read past the cells' last one (as
+    # one merge did: the point count of slices) adds a face half a voxel out, or garbage.
+    points = filled()
+    cells = as_cells(points)
+
+    ren, _ = window()
+
+    def ours(image):
+        ren.RemoveAllViewProps()
+        v = volume("ours", image, prop(300.0, 800.0, 0.3))
+        ren.AddVolume(v)
+        scenes.look_at_volume(ren, points, 30.0, elevation)
+        ren.ResetCameraClippingRange()
+        img = scenes.to_rgb8(scenes.image_to_numpy(v.GetMapper().RenderToImage(ren, v))).astype(int)
+        ren.RemoveAllViewProps()
+        return img
+
+    at_points, at_cells = ours(points), ours(cells)
+    diff = np.abs(at_cells - at_points)
+    assert at_points.mean() > 5
+    assert diff.max() <= 1, (diff.max(), int((diff > 1).sum()))
+
 def filled(dims=(40, 36, 32)):
     """A smooth field non-zero everywhere, as a wavelet: its box's faces are seen."""
     nx, ny, nz = dims
