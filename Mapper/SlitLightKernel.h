@@ -832,8 +832,9 @@ public:
   }
 
   /// The slices [lo, hi] row j reads at a native view (not tilted, not
-  /// perspective): its plane's two and one more on each side for the
-  /// central differences (streaming loads just those); false: none.
+  /// perspective): its plane's two and GradientReach more on each side for
+  /// the gradients (central differences, and a flat voxel's normal from 3
+  /// voxels away): streaming loads just those; false: none.
   bool RowSlices(int j, int& lo, int& hi) const
   {
     detail::Plane plane;
@@ -841,8 +842,8 @@ public:
     {
       return false;
     }
-    lo = std::max(plane.k0 - 1, 0);
-    hi = std::min(plane.k1 + 1, vol->dims[2] - 1);
+    lo = std::max(plane.k0 - GradientReach, 0);
+    hi = std::min(plane.k1 + GradientReach, vol->dims[2] - 1);
     return true;
   }
 

@@ -3,6 +3,7 @@
 #include "SlitLightChecks.h"
 
 #include "vtkAlgorithm.h"
+#include "vtkAlgorithmOutput.h"
 #include "vtkDataArray.h"
 #include "vtkDataObject.h"
 #include "vtkDataSetAttributes.h"
@@ -147,6 +148,66 @@ std::string UpdateSlices(vtkAlgorithm* source, int port, const int whole[6], int
   int extent[6] = { whole[0], whole[1], whole[2], whole[3], whole[4] + kLo, whole[4] + kHi };
   source->GetOutputInformation(port)->Set(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(), extent, 6);
   return UpdateSource(source, port);
+}
+
+namespace
+{
+constexpr int kMaxPipelineDepth = 256; // (a guard: pipelines are acyclic)
+
+std::string SourceWithoutSubExtents(vtkAlgorithm* source, int port, int depth)
+{
+  vtkInformation* out = source && port < source->GetNumberOfOutputPorts() ? source->GetOutputInformation(port) : nullptr;
+  if (!out || depth > kMaxPipelineDepth)
+  {
+    return source ? source->GetClassName() : "no producer";
+  }
+  if (out->Has(vtkAlgorithm::CAN_PRODUCE_SUB_EXTENT()))
+  {
+    return out->Get(vtkAlgorithm::CAN_PRODUCE_SUB_EXTENT()) ? "" : source->GetClassName();
+  }
+  bool inputs = false;
+  for (int p = 0; p < source->GetNumberOfInputPorts(); ++p)
+  {
+    for (int c = 0; c < source->GetNumberOfInputConnections(p); ++c)
+    {
+      vtkAlgorithmOutput* in = source->GetInputConnection(p, c);
+      inputs = true;
+      const std::string problem =
+        in ? SourceWithoutSubExtents(in->GetProducer(), in->GetIndex(), depth + 1) : source->GetClassName();
+      if (!problem.empty())
+      {
+        return problem;
+      }
+    }
+  }
+  // A source that does not say it can, but for data already in memory
+  // (SetInputData): its whole output covers any request.
+  return inputs || source->IsA("vtkTrivialProducer") ? "" : source->GetClassName();
+}
+
+vtkMTimeType PipelineMTime(vtkAlgorithm* source, int depth)
+{
+  vtkMTimeType t = source ? source->GetMTime() : 0;
+  for (int p = 0; source && depth <= kMaxPipelineDepth && p < source->GetNumberOfInputPorts(); ++p)
+  {
+    for (int c = 0; c < source->GetNumberOfInputConnections(p); ++c)
+    {
+      vtkAlgorithmOutput* in = source->GetInputConnection(p, c);
+      t = std::max(t, in ? PipelineMTime(in->GetProducer(), depth + 1) : 0);
+    }
+  }
+  return t;
+}
+}
+
+std::string SourceWithoutSubExtents(vtkAlgorithm* source, int port)
+{
+  return SourceWithoutSubExtents(source, port, 0);
+}
+
+vtkMTimeType PipelineMTime(vtkAlgorithm* source)
+{
+  return PipelineMTime(source, 0);
 }
 
 void RequestWholeExtent(vtkAlgorithm* source, int port)

@@ -7,6 +7,8 @@
  * vtkImageDataStreamer asks its input), so that readers of sub-extents read
  * only those slices.
  */
+#include "vtkType.h" // vtkMTimeType
+
 #include <array>
 #include <string>
 #include <vector>
@@ -56,6 +58,16 @@ std::vector<Slab> TileSlices(int nz, int maxSlices);
 /// Updates the producer for slices [kLo, kHi] (sample indices from the
 /// whole extent's start) of its whole extent; its failure, or "".
 std::string UpdateSlices(vtkAlgorithm* source, int port, const int whole[6], int kLo, int kHi);
+
+/// The class of the first source upstream of the producer's port that
+/// cannot produce a sub-extent (no CAN_PRODUCE_SUB_EXTENT: VTK 9.1's
+/// vtkMetaImageReader reads its whole file into a slab's buffer, past its
+/// end), or "" when all can; filters pass the request on to their inputs.
+std::string SourceWithoutSubExtents(vtkAlgorithm* source, int port);
+
+/// The newest modified time of the algorithms up to the producer (a
+/// reader's file name changed behind a filter).
+vtkMTimeType PipelineMTime(vtkAlgorithm* source);
 
 /// Sets the producer's update extent back to its whole extent (after
 /// streaming, so that an in-core render reads everything again).

@@ -76,6 +76,10 @@ inline Neighbours NeighbourSlices(const float* d, std::ptrdiff_t slice, int k, i
 /// (the square of half of it: ours are halved).
 constexpr float FlatSquared = 2.5e-11f;
 
+/// The farthest slice from a voxel its gradient reads (FlatVoxelDirection's
+/// differences 3 voxels apart): what a slab streamed must hold around its rows.
+constexpr int GradientReach = 3;
+
 /// vtkFixedPointVolumeRayCastMapper's rule for a voxel whose central
 /// differences vanish (a flat interior next to an edge): its normal is
 /// taken from differences 2, then 3 voxels apart; its gradient magnitude
@@ -90,7 +94,7 @@ inline void FlatVoxelDirection(const Neighbours& nb, std::ptrdiff_t nx, std::ptr
 {
   const std::ptrdiff_t n[3] = { nx, ny, nb.nz }, at[3] = { i, j, nb.k }, step[3] = { 1, nx, nb.slice };
   const float* voxel = nb.d + nb.k * nb.slice + j * nx + i;
-  for (std::ptrdiff_t dist = 2; dist <= 3; ++dist)
+  for (std::ptrdiff_t dist = 2; dist <= GradientReach; ++dist)
   {
     float len2 = 0.0f;
     for (int a = 0; a < 3; ++a)

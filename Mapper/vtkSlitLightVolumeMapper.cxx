@@ -166,7 +166,6 @@ struct vtkSlitLightVolumeMapper::Internals
   std::vector<unsigned char> slabEmpty, slabRun;
   std::array<double, 4> rangeKey{};
   double streamedRange[2] = { 0.0, 0.0 };
-  bool streamedBefore = false; // the producer's update extent is a slab's
 
 };
 
@@ -1814,11 +1813,9 @@ bool vtkSlitLightVolumeMapper::UpdateInput(const std::string& earlier)
   Internals& impl = *this->Impl;
   int port = 0;
   vtkAlgorithm* source = this->GetInputAlgorithm(0, 0, port);
-  if (impl.streamedBefore)
-  {
-    slitlight::RequestWholeExtent(source, port); // (it asked for the last slab)
-    impl.streamedBefore = false;
-  }
+  // The whole extent, always: this or another mapper (or a refused
+  // streamed render) may have left the producer's request at a slab.
+  slitlight::RequestWholeExtent(source, port);
   // (after a failed information update too: the executive's state is then the in-core one's)
   std::string problem = slitlight::UpdateSource(source, port);
   problem = earlier.empty() ? problem : earlier;
@@ -2141,6 +2138,19 @@ bool vtkSlitLightVolumeMapper::ChooseStreaming(FrameState& f)
   const double need =
     voxels * slitlight::BytesPerVoxel(f.info.scalarType, f.info.components, this->GradientEstimator == SOBEL);
   f.streaming = this->StreamingMode == STREAMING_ON || need > StreamingBudget(this->MemoryBudget);
+  const std::string unable = f.streaming ? slitlight::SourceWithoutSubExtents(f.source, f.port) : "";
+  if (!unable.empty() && this->StreamingMode == STREAMING_ON)
+  {
+    vtkErrorMacro("Streaming needs sources that read sub-extents; " << unable
+                                                                   << " cannot (it would read the whole volume into a slab): render in core (StreamingMode Auto or Off).");
+    return false;
+  }
+  if (!unable.empty())
+  {
+    vtkWarningMacro("The input would not fit the memory budget, but " << unable
+                                                                      << " cannot read sub-extents to stream it: rendering in core.");
+    f.streaming = false;
+  }
   this->LastRenderStreamed = f.streaming;
   return true;
 }
@@ -2149,7 +2159,6 @@ bool vtkSlitLightVolumeMapper::UpdateFirstSlab(FrameState& f)
 {
   // The first slice stands for the input in the checks (type, components,
   // spacing, origin, direction); the geometry is the whole extent's.
-  this->Impl->streamedBefore = true;
   const std::string problem = slitlight::UpdateSlices(f.source, f.port, f.whole, 0, 0);
   if (!problem.empty())
   {
@@ -2226,7 +2235,7 @@ bool vtkSlitLightVolumeMapper::StreamedRange(FrameState& f, double range[2])
   // The scalars' finite range over every slab, kept while the producer stands.
   Internals& impl = *this->Impl;
   const std::array<double, 4> key = { static_cast<double>(reinterpret_cast<uintptr_t>(f.source)),
-    static_cast<double>(f.source->GetMTime()), static_cast<double>(f.component),
+    static_cast<double>(slitlight::PipelineMTime(f.source)), static_cast<double>(f.component),
     static_cast<double>(f.sampleDims[2]) };
   if (key != impl.rangeKey)
   {

@@ -186,6 +186,9 @@ def build_parser():
                         "own defaults. --sample-distance and --termination, when given, override it")
     render.add_argument("--threads", type=_threads, default=0, metavar="N",
                         help="threads (default 0: automatic)")
+    render.add_argument("--stream", choices=("auto", "on", "off"), default="auto",
+                        help="read a MetaImage slab by slab (views about its slice axis): auto (the default) "
+                             "when its voxels take more than a quarter of the memory available")
     render.set_defaults(func=render_command)
     return parser
 
@@ -246,6 +249,53 @@ def finite_range(image):
     return (float(values.min()), float(values.max())) if values.size else None
 
 
+def streamed_input(args):
+    """For a MetaImage to stream (--stream on, or auto and its voxels more than
+    a quarter of the memory available): a vtkImageReader2 on its raw voxels
+    (reading.metaimage_raw_reader), only its header read, and
+    an empty image of its geometry (for the camera); else None."""
+    from . import reading
+
+    path = args.input
+    if args.stream == "off" or path is None or not path.lower().endswith((".mhd", ".mha")) or not os.path.isfile(path):
+        return None
+    size = reading.metaimage_voxel_bytes(path)
+    if args.stream == "auto" and (size is None or size[1] or size[0] <= reading.available_memory() / 4):
+        return None
+    try:
+        reading.check_metaimage(path, streamed=True)
+        reader = reading.metaimage_raw_reader(path)
+    except ValueError as e:
+        if args.stream == "auto":
+            return None  # (in core: the reader's checks say what is wrong)
+        raise CliError(f"{e} (--stream off reads it whole)") from None
+    from vtkmodules.vtkCommonDataModel import vtkImageData
+
+    reader.UpdateInformation()
+    shape = vtkImageData()
+    shape.SetExtent(reader.GetDataExtent())
+    shape.SetSpacing(reader.GetDataSpacing())
+    shape.SetOrigin(reader.GetDataOrigin())
+    shape.SetDirectionMatrix(reader.GetDataDirection())
+    return reader, shape
+
+
+def streamed_range(reader, shape, slices=16):
+    """The finite range of a streamed volume, read `slices` slices at a time."""
+    import numpy as np
+    from vtkmodules.util.numpy_support import vtk_to_numpy
+
+    e = shape.GetExtent()
+    lo, hi = math.inf, -math.inf
+    for k in range(e[4], e[5] + 1, slices):
+        reader.UpdateExtent((e[0], e[1], e[2], e[3], k, min(k + slices - 1, e[5])))
+        a = vtk_to_numpy(reader.GetOutput().GetPointData().GetScalars())
+        a = a[np.isfinite(a)] if a.dtype.kind == "f" else a
+        if a.size:
+            lo, hi = min(lo, float(a.min())), max(hi, float(a.max()))
+    return (lo, hi) if lo <= hi else None
+
+
 def one_component(image, args):
     """The image, or its --component'th component when it has several (the
     command line renders one; the mapper would ask for component weights)."""
@@ -293,12 +343,14 @@ def build_scene(args):
     options say; the window keeps the renderer alive and is never shown."""
     from . import scenes
 
+    streamed = streamed_input(args)
     if args.input is None:
         image = one_component(scenes.phantom(), args)
         window = scenes.PHANTOM_SOFT_TISSUE
     else:
-        image = one_component(load_input(args.input), args)
-        window = finite_range(image)
+        image = streamed[1] if streamed else one_component(load_input(args.input), args)
+        window = tuple(args.window) if streamed and args.window else \
+            streamed_range(*streamed) if streamed else finite_range(image)
         if window is None:
             raise CliError(f"{args.input} has no finite voxel (every one is NaN or Inf): nothing to render")
     data_range = finite_range(image) if args.input is None else window
@@ -334,6 +386,9 @@ def build_scene(args):
     prop, scattering = scenes.paper_property(window, args.scattering, args.shading, args.unit_distance,
                                              material=material)
     vol, mapper = scenes.volume_actor(image, prop, scattering)
+    if streamed:
+        mapper.SetInputConnection(streamed[0].GetOutputPort())  # (the mapper asks for its slabs)
+        mapper.SetStreamingMode(mapper.STREAMING_ON)
     mapper.SetDensityWindow(*window)
     mapper.SetShadows(1 if args.shadows else 0)
     if args.preset is not None:

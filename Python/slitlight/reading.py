@@ -231,6 +231,7 @@ def raw_reader(path, dims, dtype="uint16", spacing=(1.0, 1.0, 1.0), origin=(0.0,
     getattr(reader, f"SetDataScalarTypeTo{_RAW_TYPES[dtype]}")()
     reader.SetDataByteOrderToBigEndian() if big_endian else reader.SetDataByteOrderToLittleEndian()
     reader.SetFileDimensionality(3)
+    reader.FileLowerLeftOn()  # (row y = 0 first, as written: vtkImageReader2 flips y by default)
     reader.SetNumberOfScalarComponents(1)
     reader.SetDataExtent(0, dims[0] - 1, 0, dims[1] - 1, 0, dims[2] - 1)
     reader.SetDataSpacing(*spacing)
@@ -247,6 +248,70 @@ def check_allocation(path, dims, nbytes):
         shape = " x ".join(str(d) for d in dims)
         raise ValueError(f"cannot read volume {path}: its header claims {shape} voxels ({nbytes} bytes), "
                          f"more than the {int(have)} bytes of memory available")
+
+
+def metaimage_voxel_bytes(path):
+    """The bytes of a MetaImage's voxels as its header says, and whether they
+    are compressed (None when the header does not say)."""
+    try:
+        with open(path, "rb") as f:
+            head = f.read(1 << 16)
+    except OSError:
+        return None
+    fields, _ = _metaimage_fields(head)
+    shape = _metaimage_shape(path, fields)
+    if shape is None:
+        return None
+    return shape[1], fields.get("CompressedData", "False").lower() == "true"
+
+
+_MET_TYPES = {"MET_CHAR": "int8", "MET_UCHAR": "uint8", "MET_SHORT": "int16", "MET_USHORT": "uint16",
+              "MET_INT": "int32", "MET_UINT": "uint32", "MET_FLOAT": "float32", "MET_DOUBLE": "float64"}
+
+
+def metaimage_raw_reader(path):
+    """A vtkImageReader2 on a MetaImage's uncompressed voxels, which reads only
+    the slices the pipeline asks for (VTK 9.1's vtkMetaImageReader reads the
+    whole file whatever is asked: the mapper does not stream it); raises
+    ValueError, saying why, for a header it cannot follow."""
+    with open(path, "rb") as f:
+        head = f.read(1 << 16)
+    fields, header_end = _metaimage_fields(head)
+
+    def refuse(why):
+        raise ValueError(f"cannot stream {path}: {why}")
+
+    shape = _metaimage_shape(path, fields)
+    dims = shape[0] if shape else None
+    if not dims or len(dims) != 3 or int(fields.get("ElementNumberOfChannels", "1")) != 1:
+        refuse("streaming reads one-component 3D volumes")
+    if fields.get("CompressedData", "False").lower() == "true":
+        refuse("its voxels are compressed")
+    dtype = _MET_TYPES.get(fields.get("ElementType", ""))
+    if dtype is None:
+        refuse(f"voxel type {fields.get('ElementType')} is not one it reads")
+    matrix = fields.get("TransformMatrix", "1 0 0 0 1 0 0 0 1").split()
+    if [float(v) for v in matrix] != [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]:
+        refuse("its TransformMatrix is not the identity")
+    data_file = fields.get("ElementDataFile", "")
+    if data_file.upper() == "LOCAL":
+        data_path, start = path, header_end
+    elif data_file and data_file.upper() != "LIST" and "%" not in data_file and " " not in data_file:
+        data_path, start = os.path.join(os.path.dirname(path), data_file), 0
+    else:
+        refuse("its voxels are not in one raw file")
+    header_size = int(fields.get("HeaderSize", "0"))
+    if header_size < 0:  # (-1: the data is at the file's end)
+        start = os.path.getsize(data_path) - shape[1]
+    else:
+        start += header_size
+    numbers = lambda key, default: [float(v) for v in fields.get(key, default).split()]
+    spacing = numbers("ElementSpacing", fields.get("ElementSize", "1 1 1"))
+    origin = numbers("Offset", fields.get("Position", fields.get("Origin", "0 0 0")))
+    msb = fields.get("BinaryDataByteOrderMSB", fields.get("ElementByteOrderMSB", "False")).lower() == "true"
+    reader = raw_reader(data_path, dims, dtype, spacing, origin, big_endian=msb)
+    reader.SetHeaderSize(start)
+    return reader
 
 
 def check_decompressed(path, data_path, start, length, want, gzip_format=False):
@@ -318,9 +383,10 @@ def _metaimage_shape(path, fields):
     return (dims, size * channels * math.prod(dims)) if size else None
 
 
-def check_metaimage(path):
+def check_metaimage(path, streamed=False):
     """Raises ValueError when a MetaImage header's voxels cannot be read as it
-    says: a shape the reader aborts or hangs on, more voxels than memory,
+    says: a shape the reader aborts or hangs on, more voxels than memory
+    (unless streamed: read slab by slab),
     its data file missing or no regular file, raw data shorter than the
     header says (vtkMetaImageReader reads a truncated file without failing),
     or compressed data that is corrupt or inflates short."""
@@ -331,7 +397,7 @@ def check_metaimage(path):
         raise _unreadable(path, e) from None
     fields, header_end = _metaimage_fields(head)
     shape = _metaimage_shape(path, fields)
-    if shape:
+    if shape and not streamed:
         check_allocation(path, *shape)
     data_file = fields.get("ElementDataFile")
     if not data_file or data_file.upper() == "LIST" or "%" in data_file or " " in data_file:

@@ -518,3 +518,26 @@ def test_progress_bar_on_a_terminal_rises_to_100_and_is_cleared(tmp_path):
     assert len(percents) >= 2 and percents[-1] == 100, text
     assert percents == sorted(percents)
     assert text.endswith("\r") and "slitlight: " not in text, "the bar is cleared and nothing else is printed"
+
+
+@pytest.mark.parametrize("window", [[], ["--window", "200", "1200"]])
+def test_stream_on_gives_the_in_core_picture(tmp_path, window):
+    # --stream on reads the MetaImage slab by slab (the mapper's UPDATE_EXTENT requests; its
+    # range slab by slab when no --window is given): the picture is the in-core one, bit for bit.
+    header, _ = write_metaimage(tmp_path, "head", compress=False)
+    whole = render(tmp_path, "whole.png", header, "--stream", "off", *window)
+    streamed = render(tmp_path, "streamed.png", header, "--stream", "on", *window)
+    assert_lit(whole)
+    assert np.array_equal(whole, streamed)
+
+
+def test_stream_refuses_compressed_data_and_views_off_the_slice_axis(tmp_path):
+    header, _ = write_metaimage(tmp_path, "z", compress=True)
+    result = run_cli("render", header, "--stream", "on", "-o", tmp_path / "z.png", "--size", *SMALL)
+    assert_one_error_line(result)
+    assert "compressed" in result.stderr
+    header, _ = write_metaimage(tmp_path, "raw", compress=False)
+    result = run_cli("render", header, "--stream", "on", "--elevation", "30", "-o", tmp_path / "e.png",
+                     "--size", *SMALL)
+    assert_one_error_line(result)
+    assert "stream" in result.stderr.lower()

@@ -150,3 +150,125 @@ def test_progress_rises_monotonically_to_one(raw):
         assert len(seen) >= (5 if mode == vtkSlitLightVolumeMapper.STREAMING_ON else 2)
         assert all(b > a for a, b in zip(seen, seen[1:])), seen
         assert 0.0 < seen[0] and seen[-1] == 1.0
+
+
+# ---------------------------------------------------------------- found by a hostile user
+
+
+@pytest.fixture(scope="module")
+def flat_raw(tmp_path_factory):
+    """A constant box inside zeros (flat insides: FP's normal rule reads 3 slices away)."""
+    a = np.zeros(DIMS[::-1], np.uint16)
+    a[6:30, 8:32, 10:38] = 1000
+    path = tmp_path_factory.mktemp("flat") / "box.raw"
+    a.tofile(path)
+    return path, scenes.volume_from_array(a.astype(np.float32), spacing=(2.0, 2.0, 2.5))
+
+
+@pytest.mark.parametrize("budget", [1, 60000])
+def test_flat_insides_stream_bit_for_bit(flat_raw, budget):
+    # The flat-voxel normal reads slices k +- 3: slabs hold GradientReach slices around
+    # their rows (with +- 1 the streamed image read past the slab and varied run to run).
+    for _ in range(2):
+        assert_same(flat_raw, budget=budget, window=(0.0, 1000.0))
+
+
+def metaimage(tmp_path, img):
+    from vtkmodules.vtkIOImage import vtkMetaImageWriter
+
+    header = str(tmp_path / "v.mhd")
+    w = vtkMetaImageWriter()
+    w.SetFileName(header)
+    w.SetCompression(False)
+    w.SetInputData(img)
+    w.Write()
+    return header
+
+
+@pytest.mark.parametrize("through_filter", [False, True])
+def test_a_source_that_cannot_read_sub_extents_is_never_streamed(raw, tmp_path, through_filter):
+    # VTK 9.1's vtkMetaImageReader reads its whole file into the slab's buffer (a heap
+    # overflow): ON refuses with an error, AUTO renders in core with a warning.
+    from vtkmodules.vtkIOImage import vtkMetaImageReader
+    from vtkmodules.vtkImagingCore import vtkImageShiftScale
+
+    header = metaimage(tmp_path, raw[1])
+
+    def via_metaimage(mapper, vol, ren):
+        reader = vtkMetaImageReader()
+        reader.SetFileName(header)
+        last = reader
+        if through_filter:
+            last = vtkImageShiftScale()
+            last.SetInputConnection(reader.GetOutputPort())
+            last.SetOutputScalarTypeToUnsignedShort()
+        mapper.SetInputConnection(last.GetOutputPort())
+        mapper._keep = (reader, last)
+
+    core, _, _ = render(raw, vtkSlitLightVolumeMapper.STREAMING_OFF, configure=via_metaimage)
+    mapper, vol, ren, win, _ = scene(raw, vtkSlitLightVolumeMapper.STREAMING_ON, configure=via_metaimage)
+    with reading.caught_messages(mapper) as messages:
+        assert mapper.RenderToImage(ren, vol) is None
+    assert any(level == "error" and "sub-extents" in m for level, m in messages), messages
+    mapper.SetStreamingMode(vtkSlitLightVolumeMapper.STREAMING_AUTO)
+    with reading.caught_messages(mapper) as messages:
+        out = mapper.RenderToImage(ren, vol)
+    assert out is not None and not mapper.GetLastRenderStreamed()
+    assert any(level == "warning" and "in core" in m for level, m in messages), messages
+    assert np.array_equal(vtk_to_numpy(out.GetPointData().GetScalars()), core)
+
+
+def test_an_in_core_render_after_another_mapper_streamed_the_reader_reads_it_whole(raw):
+    core, _, _ = render(raw, vtkSlitLightVolumeMapper.STREAMING_OFF)
+    m, vol, ren, win, reader = scene(raw, vtkSlitLightVolumeMapper.STREAMING_ON)
+    assert m.RenderToImage(ren, vol) is not None and m.GetLastRenderStreamed()
+    other = vtkSlitLightVolumeMapper()  # a second mapper on the same reader, in core
+    other.SetInputConnection(reader.GetOutputPort())
+    other.SetStreamingMode(vtkSlitLightVolumeMapper.STREAMING_OFF)
+    other.SetDensityWindow(*WINDOW)
+    vol2 = vtkVolume()
+    vol2.SetMapper(other)
+    vol2.SetProperty(vol.GetProperty())
+    out = other.RenderToImage(ren, vol2)
+    assert reader.GetOutput().GetExtent()[4:] == (0, DIMS[2] - 1)
+    assert np.array_equal(vtk_to_numpy(out.GetPointData().GetScalars()), core)
+
+
+def test_the_default_window_follows_a_change_behind_a_filter(raw, tmp_path):
+    # The streamed range is kept while the pipeline stands: a reader's file changed behind
+    # a filter is a new range (it was keyed on the filter's own time).
+    from vtkmodules.vtkImagingCore import vtkImageShiftScale
+
+    path, img = raw
+    brighter = tmp_path / "brighter.raw"
+    (vtk_to_numpy(img.GetPointData().GetScalars()).astype(np.float64) * 0.6).astype(np.uint16).tofile(brighter)
+
+    def images(mode):
+        reader = reading.raw_reader(path, DIMS, "uint16", spacing=img.GetSpacing())
+        shift = vtkImageShiftScale()
+        shift.SetInputConnection(reader.GetOutputPort())
+        shift.SetOutputScalarTypeToFloat()
+        mapper, vol, ren, win, _ = scene(raw, mode, window=None)
+        mapper.SetInputConnection(shift.GetOutputPort())
+        first = vtk_to_numpy(mapper.RenderToImage(ren, vol).GetPointData().GetScalars()).copy()
+        reader.SetFileName(str(brighter))
+        second = vtk_to_numpy(mapper.RenderToImage(ren, vol).GetPointData().GetScalars()).copy()
+        return first, second, mapper
+
+    c1, c2, _ = images(vtkSlitLightVolumeMapper.STREAMING_OFF)
+    s1, s2, m = images(vtkSlitLightVolumeMapper.STREAMING_ON)
+    assert m.GetLastRenderStreamed()
+    assert np.array_equal(c1, s1) and np.array_equal(c2, s2)
+    assert not np.array_equal(c1, c2)
+
+
+def test_data_set_as_input_streams(raw):
+    # SetInputData's trivial producer does not say it can give sub-extents, but its data
+    # is in memory: streaming it still saves the densities, and gives the same bits.
+    def as_data(mapper, vol, ren):
+        mapper.SetInputData(raw[1])
+
+    core, _, _ = render(raw, vtkSlitLightVolumeMapper.STREAMING_OFF, configure=as_data)
+    streamed, m, _ = render(raw, vtkSlitLightVolumeMapper.STREAMING_ON, configure=as_data)
+    assert m.GetLastRenderStreamed()
+    assert np.array_equal(core, streamed)
