@@ -404,8 +404,10 @@ public:
    * preparation (the input, its float densities and empty-space maps, Sobel's
    * gradients) would exceed MemoryBudget; ON always streams, OFF never.
    * Streaming asks the input's producer for slabs of slices (UPDATE_EXTENT:
-   * vtkImageReader2, vtkMetaImageReader, vtkXMLImageDataReader read only
-   * those), renders the rows they make and keeps one slab at a time; the
+   * vtkImageReader2 and vtkXMLImageDataReader read only those), renders the
+   * rows they make and keeps one slab at a time; only sources that say they
+   * can produce sub-extents are streamed (VTK 9.1's vtkMetaImageReader does
+   * not: AUTO renders it in core with a warning, ON refuses); the
    * image is the in-core image bit for bit. It renders views about the slice
    * axis (parallel camera, view-up along the input's z) of one component's
    * point scalars; other views are refused with an error. Without a

@@ -8,10 +8,12 @@ The volume (Testing/Python/stream_render.py's shell and blobs, uint16) is
 written to --dir and removed afterwards. Each mode renders in its own
 process (stream_render.py: vtkImageReader2 on the file, a directional light
 beside the view, shadows on, the mapper's defaults). Printed per mode:
-seconds per frame (median), bytes the process read per frame, peak address
-space, and the time the same bytes take at the disk's read rate (measured
-by reading the file once after dropping the page cache when allowed, else
-from the cache: then it says so). --no-in-core skips the in-core render (a
+seconds per frame (median), bytes read from the disk per frame (the page
+cache is dropped before each mode when allowed: root), peak address space,
+and the time the whole file takes at the disk's read rate (measured by
+reading it once, cold when allowed, else from the cache: then it says so).
+vtkImageReader2 reads row by row: through read() it moves 16x the bytes of
+a 512-byte row (libstdc++'s 8 KiB buffer), from the page cache. --no-in-core skips the in-core render (a
 file larger than memory).
 """
 import argparse
@@ -48,11 +50,11 @@ def read_rate(path):
     return os.path.getsize(path) / (time.perf_counter() - t0), cold
 
 
-def run(path, dims, mode, frames, cold):
+def run(path, dims, mode, frames, cold, budget=0):
     if cold:
         drop_caches()
     cmd = [sys.executable, RENDER, path, *map(str, dims), os.path.join(os.path.dirname(path), "_stream_bench.npy"),
-           "--mode", mode, "--frames", str(frames), "--size", "512", "512"]
+           "--mode", mode, "--frames", str(frames), "--size", "512", "512", "--budget", str(budget)]
     out = subprocess.run(cmd, capture_output=True, text=True)
     lines = [l for l in out.stdout.splitlines() if l.startswith("{")]
     if out.returncode != 0 or not lines:
@@ -80,17 +82,18 @@ def main():
         print(f"# {os.cpu_count()} cores; {args.dims[0]}x{args.dims[1]}x{args.dims[2]} uint16, "
               f"{size / 2**20:.0f} MiB (written in {written:.0f} s); 512x512, directional light beside the view, "
               f"defaults; disk read {rate / 2**20:.0f} MiB/s ({'cold: page cache dropped' if cold else 'page cache warm'})")
-        print("\n| mode | s / frame | read / frame MiB | at disk rate s | peak address space MiB | slabs |")
+        print("\n| mode | s / frame | from disk / frame MiB | the file at disk rate s | peak address space MiB | slabs |")
         print("|---|---:|---:|---:|---:|---:|")
         for mode in (["off"] if not args.no_in_core else []) + ["on"]:
-            r = run(path, args.dims, mode, args.frames, cold)
+            # (streamed: a budget of an eighth of the file, so that it streams in slabs)
+            r = run(path, args.dims, mode, args.frames, cold, 0 if mode == "off" else size // 8)
             if "error" in r:
                 print(f"| {'in core' if mode == 'off' else 'streamed'} | failed: {r['error']} | | | | |")
                 continue
             # (the first frame reads the file; later streamed frames read it again)
             s = statistics.median(r["seconds"])
-            read = r["read_bytes"]
-            print(f"| {'in core' if mode == 'off' else 'streamed'} | {s:.2f} | {read / 2**20:.0f} | {read / rate:.2f} | "
+            disk = r["disk_bytes"]
+            print(f"| {'in core' if mode == 'off' else 'streamed'} | {s:.2f} | {disk / 2**20:.0f} | {size / rate:.2f} | "
                   f"{r['peak_address_space'] / 2**20:.0f} | {r['slabs']} |", flush=True)
     finally:
         os.remove(path)

@@ -91,6 +91,7 @@ def main():
         result["allowed_beyond_start"] = int(a.cap_fraction * result["file_bytes"])
     times = []
     read0 = proc_field("/proc/self/io", "rchar:")
+    disk0 = proc_field("/proc/self/io", "read_bytes:")
     image = None
     for _ in range(a.frames):
         t0 = time.perf_counter()
@@ -102,6 +103,7 @@ def main():
             return 1
     result.update(streamed=bool(mapper.GetLastRenderStreamed()), slabs=mapper.GetLastSlabCount(),
                   seconds=times, read_bytes=(proc_field("/proc/self/io", "rchar:") - read0) / a.frames,
+                  disk_bytes=(proc_field("/proc/self/io", "read_bytes:") - disk0) / a.frames,
                   peak_address_space=proc_field("/proc/self/status", "VmPeak:"))
     np.save(a.out, vtk_to_numpy(image.GetPointData().GetScalars()))
     print(json.dumps(result))
