@@ -2159,6 +2159,15 @@ bool vtkSlitLightVolumeMapper::UpdateFirstSlab(FrameState& f)
 {
   // The first slice stands for the input in the checks (type, components,
   // spacing, origin, direction); the geometry is the whole extent's.
+  // A producer still holding every slice (an in-core render before) is not
+  // re-run for a slab: its output is released, so that only slabs stay in
+  // memory (not data set as input: that is the caller's).
+  vtkImageData* held = vtkImageData::SafeDownCast(f.source->GetOutputDataObject(f.port));
+  if (held && !f.source->IsA("vtkTrivialProducer") && f.whole[5] > f.whole[4] &&
+    held->GetExtent()[4] <= f.whole[4] && held->GetExtent()[5] >= f.whole[5])
+  {
+    held->ReleaseData();
+  }
   const std::string problem = slitlight::UpdateSlices(f.source, f.port, f.whole, 0, 0);
   if (!problem.empty())
   {

@@ -272,3 +272,17 @@ def test_data_set_as_input_streams(raw):
     streamed, m, _ = render(raw, vtkSlitLightVolumeMapper.STREAMING_ON, configure=as_data)
     assert m.GetLastRenderStreamed()
     assert np.array_equal(core, streamed)
+
+
+def test_streaming_after_an_in_core_render_releases_the_whole_volume(raw):
+    # VTK does not re-run a producer whose output covers a slab: the whole volume an
+    # in-core render read stayed in the reader while the mapper streamed beside it.
+    m, vol, ren, win, reader = scene(raw, vtkSlitLightVolumeMapper.STREAMING_OFF)
+    core = vtk_to_numpy(m.RenderToImage(ren, vol).GetPointData().GetScalars()).copy()
+    assert reader.GetOutput().GetExtent()[4:] == (0, DIMS[2] - 1)
+    m.SetStreamingMode(vtkSlitLightVolumeMapper.STREAMING_ON)
+    streamed = vtk_to_numpy(m.RenderToImage(ren, vol).GetPointData().GetScalars()).copy()
+    assert m.GetLastRenderStreamed() and m.GetLastSlabCount() > 5
+    ext = reader.GetOutput().GetExtent()
+    assert ext[5] - ext[4] + 1 < DIMS[2] // 2
+    assert np.array_equal(core, streamed)
