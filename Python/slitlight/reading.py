@@ -250,19 +250,39 @@ def check_allocation(path, dims, nbytes):
                          f"more than the {int(have)} bytes of memory available")
 
 
+def _metaimage_header(path):
+    """(fields, offset where a LOCAL file's data starts) of a MetaImage
+    header (its first 64 KiB); OSError when it cannot be read."""
+    with open(path, "rb") as f:
+        return _metaimage_fields(f.read(1 << 16))
+
+
+def _metaimage_compressed(fields):
+    return fields.get("CompressedData", "False").lower() == "true"
+
+
+def _metaimage_data(path, fields, header_end):
+    """(ElementDataFile, its path, where the voxels start before HeaderSize),
+    or None when the voxels are not in one file (no header, LIST, a pattern)."""
+    data_file = fields.get("ElementDataFile")
+    if not data_file or data_file.upper() == "LIST" or "%" in data_file or " " in data_file:
+        return None
+    if data_file.upper() == "LOCAL":
+        return data_file, path, header_end
+    return data_file, os.path.join(os.path.dirname(path), data_file), 0
+
+
 def metaimage_voxel_bytes(path):
     """The bytes of a MetaImage's voxels as its header says, and whether they
     are compressed (None when the header does not say)."""
     try:
-        with open(path, "rb") as f:
-            head = f.read(1 << 16)
+        fields, _ = _metaimage_header(path)
     except OSError:
         return None
-    fields, _ = _metaimage_fields(head)
     shape = _metaimage_shape(path, fields)
     if shape is None:
         return None
-    return shape[1], fields.get("CompressedData", "False").lower() == "true"
+    return shape[1], _metaimage_compressed(fields)
 
 
 _MET_TYPES = {"MET_CHAR": "int8", "MET_UCHAR": "uint8", "MET_SHORT": "int16", "MET_USHORT": "uint16",
@@ -274,9 +294,7 @@ def metaimage_raw_reader(path):
     the slices the pipeline asks for (VTK 9.1's vtkMetaImageReader reads the
     whole file whatever is asked: the mapper does not stream it); raises
     ValueError, saying why, for a header it cannot follow."""
-    with open(path, "rb") as f:
-        head = f.read(1 << 16)
-    fields, header_end = _metaimage_fields(head)
+    fields, header_end = _metaimage_header(path)
 
     def refuse(why):
         raise ValueError(f"cannot stream {path}: {why}")
@@ -285,7 +303,7 @@ def metaimage_raw_reader(path):
     dims = shape[0] if shape else None
     if not dims or len(dims) != 3 or int(fields.get("ElementNumberOfChannels", "1")) != 1:
         refuse("streaming reads one-component 3D volumes")
-    if fields.get("CompressedData", "False").lower() == "true":
+    if _metaimage_compressed(fields):
         refuse("its voxels are compressed")
     dtype = _MET_TYPES.get(fields.get("ElementType", ""))
     if dtype is None:
@@ -293,13 +311,10 @@ def metaimage_raw_reader(path):
     matrix = fields.get("TransformMatrix", "1 0 0 0 1 0 0 0 1").split()
     if [float(v) for v in matrix] != [1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0]:
         refuse("its TransformMatrix is not the identity")
-    data_file = fields.get("ElementDataFile", "")
-    if data_file.upper() == "LOCAL":
-        data_path, start = path, header_end
-    elif data_file and data_file.upper() != "LIST" and "%" not in data_file and " " not in data_file:
-        data_path, start = os.path.join(os.path.dirname(path), data_file), 0
-    else:
+    data = _metaimage_data(path, fields, header_end)
+    if data is None:
         refuse("its voxels are not in one raw file")
+    _, data_path, start = data
     header_size = int(fields.get("HeaderSize", "0"))
     if header_size < 0:  # (-1: the data is at the file's end)
         start = os.path.getsize(data_path) - shape[1]
@@ -391,23 +406,18 @@ def check_metaimage(path, streamed=False):
     header says (vtkMetaImageReader reads a truncated file without failing),
     or compressed data that is corrupt or inflates short."""
     try:
-        with open(path, "rb") as f:
-            head = f.read(1 << 16)
+        fields, header_end = _metaimage_header(path)
     except OSError as e:
         raise _unreadable(path, e) from None
-    fields, header_end = _metaimage_fields(head)
     shape = _metaimage_shape(path, fields)
     if shape and not streamed:
         check_allocation(path, *shape)
-    data_file = fields.get("ElementDataFile")
-    if not data_file or data_file.upper() == "LIST" or "%" in data_file or " " in data_file:
+    data = _metaimage_data(path, fields, header_end)
+    if data is None:
         return  # no header, or data in several files: left to the reader
+    data_file, data_path, start = data
     name = os.path.basename(path)
-    if data_file.upper() == "LOCAL":
-        data_path, start = path, header_end
-    else:
-        data_path = os.path.join(os.path.dirname(path), data_file)
-        start = 0
+    if data_file.upper() != "LOCAL":
         if not os.path.exists(data_path):
             raise ValueError(f"cannot read volume {path}: its data file {data_file} does not exist")
         kind = not_regular(data_path)
@@ -420,7 +430,7 @@ def check_metaimage(path, streamed=False):
     except ValueError:
         return
     have = os.path.getsize(data_path) - start
-    compressed = fields.get("CompressedData", "False").lower() == "true"
+    compressed = _metaimage_compressed(fields)
     if compressed:
         want = fields.get("CompressedDataSize")
         if want is None or not want.isdigit():
