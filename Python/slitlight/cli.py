@@ -238,13 +238,18 @@ def default_light_direction(cam, degrees=DEFAULT_LIGHT_DEGREES):
 def finite_range(image):
     """The scalars' range over their finite values, as the mapper's default
     window (NaN and Inf voxels count as its minimum); None when none is."""
-    import numpy as np
     from vtkmodules.util.numpy_support import vtk_to_numpy
 
     scalars = image.GetPointData().GetScalars() or image.GetCellData().GetScalars()
     if scalars is None:
         return image.GetScalarRange()
-    values = vtk_to_numpy(scalars)
+    return finite_values_range(vtk_to_numpy(scalars))
+
+
+def finite_values_range(values):
+    """(min, max) of a numpy array's finite values; None when none is."""
+    import numpy as np
+
     values = values[np.isfinite(values)] if values.dtype.kind == "f" else values
     return (float(values.min()), float(values.max())) if values.size else None
 
@@ -282,17 +287,15 @@ def streamed_input(args):
 
 def streamed_range(reader, shape, slices=16):
     """The finite range of a streamed volume, read `slices` slices at a time."""
-    import numpy as np
     from vtkmodules.util.numpy_support import vtk_to_numpy
 
     e = shape.GetExtent()
     lo, hi = math.inf, -math.inf
     for k in range(e[4], e[5] + 1, slices):
         reader.UpdateExtent((e[0], e[1], e[2], e[3], k, min(k + slices - 1, e[5])))
-        a = vtk_to_numpy(reader.GetOutput().GetPointData().GetScalars())
-        a = a[np.isfinite(a)] if a.dtype.kind == "f" else a
-        if a.size:
-            lo, hi = min(lo, float(a.min())), max(hi, float(a.max()))
+        r = finite_values_range(vtk_to_numpy(reader.GetOutput().GetPointData().GetScalars()))
+        if r:
+            lo, hi = min(lo, r[0]), max(hi, r[1])
     return (lo, hi) if lo <= hi else None
 
 
