@@ -87,7 +87,12 @@ double BytesPerVoxel(int scalarType, int components, bool sobel)
 {
   // (a type the information does not give: taken as float)
   const int size = scalarType >= 0 ? vtkDataArray::GetDataTypeSize(scalarType) : 4;
-  return static_cast<double>(std::max(size, 1)) * components + 4.0 + 1.0 + (sobel ? 12.0 : 0.0);
+  return static_cast<double>(std::max(size, 1)) * components + SlabBytesPerVoxel(sobel);
+}
+
+double SlabBytesPerVoxel(bool sobel)
+{
+  return 4.0 + 1.0 + (sobel ? 12.0 : 0.0);
 }
 
 std::vector<Slab> PlanSlabs(const std::vector<std::array<int, 2>>& reads, int maxSlices)
@@ -145,8 +150,14 @@ std::vector<Slab> TileSlices(int nz, int maxSlices)
 
 std::string UpdateSlices(vtkAlgorithm* source, int port, const int whole[6], int kLo, int kHi)
 {
-  int extent[6] = { whole[0], whole[1], whole[2], whole[3], whole[4] + kLo, whole[4] + kHi };
-  source->GetOutputInformation(port)->Set(vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(), extent, 6);
+  const int extent[6] = { whole[0], whole[1], whole[2], whole[3], whole[4] + kLo, whole[4] + kHi };
+  return UpdateExtent(source, port, extent);
+}
+
+std::string UpdateExtent(vtkAlgorithm* source, int port, const int extent[6])
+{
+  source->GetOutputInformation(port)->Set(
+    vtkStreamingDemandDrivenPipeline::UPDATE_EXTENT(), const_cast<int*>(extent), 6);
   return UpdateSource(source, port);
 }
 

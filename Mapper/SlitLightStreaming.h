@@ -40,6 +40,10 @@ double AvailableMemory();
 /// byte a voxel for the four) and Sobel's stored gradients.
 double BytesPerVoxel(int scalarType, int components, bool sobel);
 
+/// Bytes a slice of a slab costs beside the input's scalars: the float
+/// densities, the empty-space maps and Sobel's stored gradients.
+double SlabBytesPerVoxel(bool sobel);
+
 /// A batch of image rows and the slices [kLo, kHi] they read.
 struct Slab
 {
@@ -58,6 +62,9 @@ std::vector<Slab> TileSlices(int nz, int maxSlices);
 /// Updates the producer for slices [kLo, kHi] (sample indices from the
 /// whole extent's start) of its whole extent; its failure, or "".
 std::string UpdateSlices(vtkAlgorithm* source, int port, const int whole[6], int kLo, int kHi);
+
+/// Updates the producer for the given extent; its failure, or "".
+std::string UpdateExtent(vtkAlgorithm* source, int port, const int extent[6]);
 
 /// The class of the first source upstream of the producer's port that
 /// cannot produce a sub-extent (no CAN_PRODUCE_SUB_EXTENT: VTK 9.1's

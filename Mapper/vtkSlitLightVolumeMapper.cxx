@@ -38,6 +38,7 @@
 #include "vtkVolumeProperty.h"
 
 #include <array>
+#include <cstring>
 #include <sstream>
 #include <string>
 #include <limits>
@@ -164,6 +165,8 @@ struct vtkSlitLightVolumeMapper::Internals
   // maps), the range pass's result and what it was found from.
   slitlight::Prepared slab;
   std::vector<unsigned char> slabEmpty, slabRun;
+  int slabLo = 0, slabHi = -1; // the slices slab.density holds (a streamed reslice keeps its overlap)
+  std::vector<float> brick;    // a streamed reslice's box of the input, normalized
   std::array<double, 4> rangeKey{};
   double streamedRange[2] = { 0.0, 0.0 };
 
@@ -207,6 +210,27 @@ void Normalize(vtkDataArray* scalars, int component, const double window[2], int
   out.resize(n);
   slitlight::ParallelFor(threads, 0, n, 65536, [&](vtkIdType b, vtkIdType e) {
     slitlight::NormalizeDensity(p, n, stride, window[0], window[1], out.data(), b, e);
+  });
+}
+
+/// The voxels of extent `box` of scalars that cover extent `ext`, normalized
+/// as Normalize does, x fastest.
+template <typename T>
+void NormalizeBox(vtkDataArray* scalars, int component, const double window[2], const int ext[6],
+  const int box[6], int threads, std::vector<float>& out)
+{
+  const int stride = scalars->GetNumberOfComponents();
+  const T* p = static_cast<const T*>(scalars->GetVoidPointer(0)) + component;
+  const std::ptrdiff_t ex = ext[1] - ext[0] + 1, ey = ext[3] - ext[2] + 1;
+  const std::ptrdiff_t nx = box[1] - box[0] + 1, ny = box[3] - box[2] + 1, nz = box[5] - box[4] + 1;
+  out.resize(nx * ny * nz);
+  slitlight::ParallelFor(threads, 0, ny * nz, 64, [&](vtkIdType b, vtkIdType e) {
+    for (vtkIdType line = b; line < e; ++line)
+    {
+      const std::ptrdiff_t y = box[2] + line % ny, z = box[4] + line / ny;
+      const std::ptrdiff_t at = ((z - ext[4]) * ey + (y - ext[2])) * ex + (box[0] - ext[0]);
+      slitlight::NormalizeDensity(p + at * stride, nx, stride, window[0], window[1], out.data() + line * nx, 0, nx);
+    }
   });
 }
 }
@@ -975,19 +999,17 @@ bool vtkSlitLightVolumeMapper::ChoosePlanes(FrameState& f)
   f.volume = &impl.source;
   this->LastRenderWasDirect =
     f.perspective || slitlight::PlaneView(f.frame, impl.source.indexToWorld, impl.source.dims, f.step, f.view);
-  if (f.streaming && (f.perspective || !this->LastRenderWasDirect))
+  if (f.streaming && f.perspective)
   {
-    vtkErrorMacro("Streaming renders views about the slice axis only (a parallel camera whose view-up "
-                  "is the input's z axis); this view is "
-      << (f.perspective ? "perspective" : "oblique")
-      << ": turn the view-up to the slice axis and ParallelProjection on, or render in core "
-         "(StreamingMode Off, or a larger MemoryBudget).");
+    vtkErrorMacro("Streaming renders parallel views only; this view is perspective: turn "
+                  "ParallelProjection on, or render in core (StreamingMode Off, or a larger MemoryBudget).");
     return false;
   }
-  // An oblique view is resliced (the paper's remedy), or its tilted planes
-  // are sampled in place where one front-to-back pass is exact for the light.
-  if (!this->LastRenderWasDirect && !this->ResliceObliqueViews && f.blend == slitlight::Blend::Composite &&
-    f.weightedCount < 2)
+  // An oblique view is resliced (the paper's remedy; streamed: slab by slab
+  // of the resliced grid), or its tilted planes are sampled in place where
+  // one front-to-back pass is exact for the light.
+  if (!this->LastRenderWasDirect && !f.streaming && !this->ResliceObliqueViews &&
+    f.blend == slitlight::Blend::Composite && f.weightedCount < 2)
   {
     bool offPlane = false;
     const slitlight::Light l =
@@ -997,7 +1019,7 @@ bool vtkSlitLightVolumeMapper::ChoosePlanes(FrameState& f)
   }
   if (!this->LastRenderWasDirect)
   {
-    if (!this->UpdateReslice(f))
+    if (!(f.streaming ? this->StreamedResliceGrid(f) : this->UpdateReslice(f)))
     {
       return false;
     }
@@ -1068,6 +1090,26 @@ bool vtkSlitLightVolumeMapper::UpdateReslice(FrameState& f)
   impl.reslicedOrientation = orientation;
   impl.reslicedSourceMatrix = sourceMatrix;
   impl.reslicedFrom = impl.source.builtFrom;
+  return true;
+}
+
+bool vtkSlitLightVolumeMapper::StreamedResliceGrid(FrameState& f)
+{
+  // Streaming an oblique view: the resliced grid's geometry only; its slabs
+  // are resampled from boxes of the input as the rows need them.
+  Internals& impl = *this->Impl;
+  impl.resliced = slitlight::Prepared();
+  impl.reslicedFrom = 0;
+  double voxels = 0.0;
+  const double n = static_cast<double>(impl.source.dims[0]) * impl.source.dims[1] * impl.source.dims[2];
+  if (!slitlight::ResliceGrid(f.frame, f.minSpacing, std::min(kMaxPoints, std::max(134217728.0, 64.0 * n)),
+        impl.source.dims, impl.source.indexToWorld, impl.resliced, voxels))
+  {
+    vtkErrorMacro("This view reslices the volume onto "
+      << voxels << " voxels of its smallest spacing " << f.minSpacing
+      << ": too many (extreme aspect ratio?). View it along the slice axis or resample it.");
+    return false;
+  }
   return true;
 }
 
@@ -2231,12 +2273,25 @@ bool vtkSlitLightVolumeMapper::FiniteRange(FrameState& f, double range[2])
 
 int vtkSlitLightVolumeMapper::SlabSlices(FrameState& f) const
 {
-  // As many slices as the budget holds (at least a row's four).
-  const double perSlice = (f.whole[1] - f.whole[0] + 1.0) * (f.whole[3] - f.whole[2] + 1.0) *
-    slitlight::BytesPerVoxel(f.scalars->GetDataType(), f.scalars->GetNumberOfComponents(),
-      this->GradientEstimator == SOBEL);
-  const double slices = std::floor(StreamingBudget(this->MemoryBudget) / perSlice);
-  return static_cast<int>(std::min(std::max(slices, 4.0), f.sampleDims[2] + 0.0));
+  // As many slices as the budget holds (at least a row's four). A streamed
+  // reslice's slab takes three quarters of it, the box of the input it is
+  // resampled from the rest (BrickVoxels).
+  // (The input's slices before the planes are chosen: the range pass.)
+  const bool sobel = this->GradientEstimator == SOBEL;
+  const bool resliced = f.volume && f.volume == &this->Impl->resliced;
+  const int* dims = resliced ? f.volume->dims : f.sampleDims;
+  const double perSlice = static_cast<double>(dims[0]) * dims[1] *
+    (resliced ? slitlight::SlabBytesPerVoxel(sobel)
+              : slitlight::BytesPerVoxel(f.scalars->GetDataType(), f.scalars->GetNumberOfComponents(), sobel));
+  const double slices = std::floor((resliced ? 0.75 : 1.0) * StreamingBudget(this->MemoryBudget) / perSlice);
+  return static_cast<int>(std::min(std::max(slices, 4.0), dims[2] + 0.0));
+}
+
+double vtkSlitLightVolumeMapper::BrickVoxels(FrameState& f) const
+{
+  // A quarter of the budget for a box of the input and its normalized floats.
+  const double perVoxel = f.scalars->GetDataTypeSize() * f.scalars->GetNumberOfComponents() + 4.0;
+  return std::max(1.0, 0.25 * StreamingBudget(this->MemoryBudget) / perVoxel);
 }
 
 bool vtkSlitLightVolumeMapper::StreamedRange(FrameState& f, double range[2])
@@ -2278,9 +2333,19 @@ bool vtkSlitLightVolumeMapper::StreamedRange(FrameState& f, double range[2])
 
 bool vtkSlitLightVolumeMapper::LoadSlab(FrameState& f, int kLo, int kHi)
 {
-  // Slices [kLo, kHi] from the producer, normalized, with their Sobel
-  // gradients and empty-space maps; the kernel's pointers put slice k at
-  // k * slice from them (the kernel indexes the whole volume's slices).
+  // Slices [kLo, kHi], normalized: read from the producer, or (an oblique
+  // view) resampled from boxes of the input; then their Sobel gradients and
+  // empty-space maps.
+  if (!(f.volume == &this->Impl->resliced ? this->ResliceSlab(f, kLo, kHi) : this->ReadSlab(f, kLo, kHi)))
+  {
+    return false;
+  }
+  this->PrepareSlab(f, kLo, kHi);
+  return true;
+}
+
+bool vtkSlitLightVolumeMapper::ReadSlab(FrameState& f, int kLo, int kHi)
+{
   Internals& impl = *this->Impl;
   const std::string problem = slitlight::UpdateSlices(f.source, f.port, f.whole, kLo, kHi);
   vtkImageData* slab = vtkImageData::SafeDownCast(this->GetInput());
@@ -2306,6 +2371,96 @@ bool vtkSlitLightVolumeMapper::LoadSlab(FrameState& f, int kLo, int kHi)
     vtkTemplateMacro(Normalize<VTK_TT>(
       scalars, f.component, f.window, this->NumberOfThreads, impl.slab.density, first, n));
   }
+  impl.slabLo = kLo;
+  impl.slabHi = kHi;
+  return true;
+}
+
+bool vtkSlitLightVolumeMapper::ResliceSlab(FrameState& f, int kLo, int kHi)
+{
+  // Slices [kLo, kHi] of the resliced grid: those the last slab held are
+  // kept, the others resampled brick by brick from boxes of the input.
+  Internals& impl = *this->Impl;
+  const slitlight::Prepared& grid = impl.resliced;
+  const size_t slice = static_cast<size_t>(grid.dims[0]) * grid.dims[1];
+  std::vector<float>& d = impl.slab.density;
+  int first = kLo;
+  if (impl.slabLo <= kLo && kLo <= impl.slabHi)
+  {
+    const int keep = std::min(impl.slabHi, kHi) - kLo + 1;
+    std::memmove(d.data(), d.data() + (kLo - impl.slabLo) * slice, keep * slice * sizeof(float));
+    first = kLo + keep;
+  }
+  d.resize((kHi - kLo + 1) * slice);
+  std::fill(d.begin() + (first - kLo) * slice, d.end(), 0.0f);
+  impl.slabLo = kLo;
+  impl.slabHi = -1; // (until every brick is in)
+  for (const slitlight::Brick& b :
+    first <= kHi ? slitlight::PlanBricks(grid, impl.source.dims, first, kHi, this->BrickVoxels(f))
+                 : std::vector<slitlight::Brick>())
+  {
+    if (!this->ReadBox(f, b.inLo, b.inHi))
+    {
+      return false;
+    }
+    slitlight::InputBox in;
+    in.data = impl.brick.data();
+    for (int r = 0; r < 3; ++r)
+    {
+      in.lo[r] = b.inLo[r];
+      in.dims[r] = b.inHi[r] - b.inLo[r] + 1;
+    }
+    slitlight::ResampleBox(in, impl.source.dims, grid, b.outLo, b.outHi, kLo, this->NumberOfThreads, d.data());
+  }
+  impl.slabHi = kHi;
+  return true;
+}
+
+bool vtkSlitLightVolumeMapper::ReadBox(FrameState& f, const int lo[3], const int hi[3])
+{
+  // Input voxels [lo, hi] (from the whole extent's start), normalized into impl.brick.
+  int extent[6];
+  for (int r = 0; r < 3; ++r)
+  {
+    extent[2 * r] = f.whole[2 * r] + lo[r];
+    extent[2 * r + 1] = f.whole[2 * r] + hi[r];
+  }
+  const std::string problem = slitlight::UpdateExtent(f.source, f.port, extent);
+  vtkImageData* box = vtkImageData::SafeDownCast(this->GetInput());
+  vtkDataArray* scalars = problem.empty() ? this->SlabScalars() : nullptr;
+  int ext[6] = { 0, -1, 0, -1, 0, -1 };
+  if (box)
+  {
+    box->GetExtent(ext);
+  }
+  bool covers = scalars != nullptr;
+  for (int r = 0; r < 3; ++r)
+  {
+    covers = covers && ext[2 * r] <= extent[2 * r] && ext[2 * r + 1] >= extent[2 * r + 1];
+  }
+  if (!covers ||
+    scalars->GetNumberOfTuples() != (ext[1] - ext[0] + 1.0) * (ext[3] - ext[2] + 1.0) * (ext[5] - ext[4] + 1.0))
+  {
+    vtkErrorMacro(<< (problem.empty() ? "The input's producer did not give the voxels asked for while "
+                                        "streaming: render in core (StreamingMode Off)."
+                                      : problem));
+    return false;
+  }
+  switch (scalars->GetDataType())
+  {
+    vtkTemplateMacro(NormalizeBox<VTK_TT>(
+      scalars, f.component, f.window, ext, extent, this->NumberOfThreads, this->Impl->brick));
+  }
+  return true;
+}
+
+void vtkSlitLightVolumeMapper::PrepareSlab(FrameState& f, int kLo, int kHi)
+{
+  // The kernel's pointers put slice k at k * slice from the slab's start
+  // (the kernel indexes the whole volume's slices).
+  Internals& impl = *this->Impl;
+  const int* dims = f.volume->dims;
+  const vtkIdType slice = static_cast<vtkIdType>(dims[0]) * dims[1], n = (kHi - kLo + 1) * slice;
   const float* base = impl.slab.density.data() - kLo * slice;
   f.kv.density = base;
   f.kv.gradient = nullptr;
@@ -2314,9 +2469,9 @@ bool vtkSlitLightVolumeMapper::LoadSlab(FrameState& f, int kLo, int kHi)
     impl.slab.gradient.resize(3 * n + 1);
     float* grad = impl.slab.gradient.data() - 3 * kLo * slice;
     // (a slab's end slices lack a neighbour: no row reads their gradients)
-    const int kb = kLo + (kLo > 0 ? 1 : 0), ke = kHi + (kHi < f.sampleDims[2] - 1 ? 0 : 1);
+    const int kb = kLo + (kLo > 0 ? 1 : 0), ke = kHi + (kHi < dims[2] - 1 ? 0 : 1);
     slitlight::ParallelFor(this->NumberOfThreads, kb, ke, 1, [&](vtkIdType b, vtkIdType e) {
-      slitlight::SobelGradient(base, f.sampleDims, grad, static_cast<int>(b), static_cast<int>(e));
+      slitlight::SobelGradient(base, dims, grad, static_cast<int>(b), static_cast<int>(e));
     });
     f.kv.gradient = grad;
   }
@@ -2329,14 +2484,13 @@ bool vtkSlitLightVolumeMapper::LoadSlab(FrameState& f, int kLo, int kHi)
     unsigned char* empty = impl.slabEmpty.data() - kLo * perSlice;
     unsigned char* run = impl.slabRun.data() - kLo * perSlice;
     slitlight::ParallelFor(this->NumberOfThreads, kLo, kHi + 1, 4, [&](vtkIdType b, vtkIdType e) {
-      slitlight::EmptyRadius(impl.tables, base, f.sampleDims, static_cast<int>(b), static_cast<int>(e), empty);
+      slitlight::EmptyRadius(impl.tables, base, dims, static_cast<int>(b), static_cast<int>(e), empty);
       slitlight::RunAhead(empty, bx, by, f.kv.runAxis, f.kv.runSign, static_cast<int>(b), static_cast<int>(e), run);
     });
     f.kv.emptyRadius = empty;
     f.kv.runAhead = run;
     f.kv.slabRadius = f.kv.nearRadius = nullptr; // (tilted planes' only)
   }
-  return true;
 }
 
 void vtkSlitLightVolumeMapper::RenderStreamed(FrameState& f, float* rgba, int& done)
@@ -2352,6 +2506,8 @@ void vtkSlitLightVolumeMapper::RenderStreamed(FrameState& f, float* rgba, int& d
     f.kernel.RowSlices(j, reads[j][0], reads[j][1]);
   }
   const std::vector<slitlight::Slab> slabs = slitlight::PlanSlabs(reads, this->SlabSlices(f));
+  impl.slabLo = 0;
+  impl.slabHi = -1;
   this->LastSlabCount = static_cast<int>(slabs.size());
   RowListFunctor rows;
   rows.renderer = &f.kernel;
@@ -2375,6 +2531,9 @@ void vtkSlitLightVolumeMapper::RenderStreamed(FrameState& f, float* rgba, int& d
   }
   done = ch; // (rows not reached stay cleared)
   impl.slab = slitlight::Prepared(); // only the producer's last slab stays
+  std::vector<float>().swap(impl.brick);
+  impl.slabLo = 0;
+  impl.slabHi = -1;
   std::vector<unsigned char>().swap(impl.slabEmpty);
   std::vector<unsigned char>().swap(impl.slabRun);
   f.kv.density = nullptr;

@@ -407,11 +407,13 @@ public:
    * vtkImageReader2 and vtkXMLImageDataReader read only those), renders the
    * rows they make and keeps one slab at a time; only sources that say they
    * can produce sub-extents are streamed (VTK 9.1's vtkMetaImageReader does
-   * not: AUTO renders it in core with a warning, ON refuses); the
-   * image is the in-core image bit for bit. It renders views about the slice
-   * axis (parallel camera, view-up along the input's z) of one component's
-   * point scalars; other views are refused with an error. Without a
-   * DensityWindow a first pass over the slabs finds the scalars' range.
+   * not: AUTO renders it in core with a warning, ON refuses). It renders
+   * parallel views of one component's point scalars: about the slice axis
+   * the image is the in-core image bit for bit; off it, the resliced grid is
+   * built slab by slab from boxes of the input, and the image is the in-core
+   * image with ResliceObliqueViews on, bit for bit. Perspective views are
+   * refused with an error. Without a DensityWindow a first pass over the
+   * slabs finds the scalars' range.
    */
   vtkSetClampMacro(StreamingMode, int, STREAMING_AUTO, STREAMING_OFF);
   vtkGetMacro(StreamingMode, int);
@@ -542,6 +544,7 @@ protected:
   void SelectLight(FrameState& f);
   bool ChoosePlanes(FrameState& f);
   bool UpdateReslice(FrameState& f);
+  bool StreamedResliceGrid(FrameState& f);
   bool CheckSamplesPerRay(FrameState& f);
   void SetUpKernelLight(FrameState& f);
   void SetUpFillLights(FrameState& f);
@@ -575,7 +578,12 @@ protected:
   bool CheckStreamable(FrameState& f);
   vtkDataArray* SlabScalars();
   int SlabSlices(FrameState& f) const;
+  double BrickVoxels(FrameState& f) const;
   bool LoadSlab(FrameState& f, int kLo, int kHi);
+  bool ReadSlab(FrameState& f, int kLo, int kHi);
+  bool ResliceSlab(FrameState& f, int kLo, int kHi);
+  bool ReadBox(FrameState& f, const int lo[3], const int hi[3]);
+  void PrepareSlab(FrameState& f, int kLo, int kHi);
   void RenderStreamed(FrameState& f, float* rgba, int& done);
   ///@}
   /// RenderImage, with running out of memory reported as an error.

@@ -187,7 +187,7 @@ def build_parser():
     render.add_argument("--threads", type=_threads, default=0, metavar="N",
                         help="threads (default 0: automatic)")
     render.add_argument("--stream", choices=("auto", "on", "off"), default="auto",
-                        help="read a MetaImage slab by slab (views about its slice axis): auto (the default) "
+                        help="read a MetaImage slab by slab (views off the slice axis resliced slab by slab): auto (the default) "
                              "when its voxels take more than a quarter of the memory available")
     render.set_defaults(func=render_command)
     return parser

@@ -3,7 +3,8 @@ saves the float image (.npy); prints what it measured as JSON. Used by
 test_streaming_memory.py and bench/streaming.py.
 
   stream_render.py RAW NX NY NZ OUT.npy [--mode off|auto|on] [--budget BYTES]
-                   [--cap-fraction F] [--size W H] [--azimuth DEG] [--frames N]
+                   [--cap-fraction F] [--size W H] [--azimuth DEG] [--elevation DEG]
+                   [--frames N]
 
 --cap-fraction F sets RLIMIT_AS, once the scene is built, to the address
 space then in use plus F x the file's size: --cap-fraction 0.25 allows the
@@ -53,6 +54,8 @@ def main():
     p.add_argument("--cap-fraction", type=float, default=None)
     p.add_argument("--size", nargs=2, type=int, default=(192, 176))
     p.add_argument("--azimuth", type=float, default=20.0)
+    p.add_argument("--elevation", type=float, default=0.0,
+                   help="off the slice axis: in core reslices (ResliceObliqueViews), as streaming does")
     p.add_argument("--frames", type=int, default=1)
     p.add_argument("--window", nargs=2, type=float, default=(200.0, 1200.0))
     a = p.parse_args()
@@ -72,6 +75,7 @@ def main():
     mapper.SetStreamingMode({"off": 2, "auto": 0, "on": 1}[a.mode])
     mapper.SetMemoryBudget(a.budget)
     mapper.SetDensityWindow(*a.window)
+    mapper.SetResliceObliqueViews(1)
     vol = vtkVolume()
     vol.SetMapper(mapper)
     vol.SetProperty(prop)
@@ -81,7 +85,7 @@ def main():
 
     shape = vtkImageData()
     shape.SetDimensions(*a.dims)
-    scenes.look_at_volume(ren, shape, a.azimuth)
+    scenes.look_at_volume(ren, shape, a.azimuth, a.elevation)
     scenes.add_light(ren, direction=(0.4, 1.0, 0.0))
     result = {"file_bytes": os.path.getsize(a.raw)}
     if a.cap_fraction is not None:
@@ -90,6 +94,8 @@ def main():
         result["rlimit_as"] = limit
         result["allowed_beyond_start"] = int(a.cap_fraction * result["file_bytes"])
     times = []
+    voxels_read = []  # the voxels of each request the reader answered
+    reader.AddObserver("EndEvent", lambda o, e: voxels_read.append(o.GetOutput().GetNumberOfPoints()))
     read0 = proc_field("/proc/self/io", "rchar:")
     disk0 = proc_field("/proc/self/io", "read_bytes:")
     image = None
@@ -104,7 +110,9 @@ def main():
     result.update(streamed=bool(mapper.GetLastRenderStreamed()), slabs=mapper.GetLastSlabCount(),
                   seconds=times, read_bytes=(proc_field("/proc/self/io", "rchar:") - read0) / a.frames,
                   disk_bytes=(proc_field("/proc/self/io", "read_bytes:") - disk0) / a.frames,
-                  peak_address_space=proc_field("/proc/self/status", "VmPeak:"))
+                  peak_address_space=proc_field("/proc/self/status", "VmPeak:"),
+                  requests=len(voxels_read) / a.frames,
+                  voxels_read=sum(voxels_read) / a.frames / (a.dims[0] * a.dims[1] * a.dims[2]))
     np.save(a.out, vtk_to_numpy(image.GetPointData().GetScalars()))
     print(json.dumps(result))
     return 0

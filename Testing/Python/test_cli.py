@@ -531,13 +531,22 @@ def test_stream_on_gives_the_in_core_picture(tmp_path, window):
     assert np.array_equal(whole, streamed)
 
 
-def test_stream_refuses_compressed_data_and_views_off_the_slice_axis(tmp_path):
+def test_stream_refuses_compressed_data(tmp_path):
     header, _ = write_metaimage(tmp_path, "z", compress=True)
     result = run_cli("render", header, "--stream", "on", "-o", tmp_path / "z.png", "--size", *SMALL)
     assert_one_error_line(result)
     assert "compressed" in result.stderr
+
+
+def test_stream_renders_views_off_the_slice_axis(tmp_path):
+    # Elevation 30: streamed, the volume is resliced slab by slab; in core the
+    # mapper's default samples the tilted planes in place (or reslices): the
+    # same picture up to the resampling.
     header, _ = write_metaimage(tmp_path, "raw", compress=False)
-    result = run_cli("render", header, "--stream", "on", "--elevation", "30", "-o", tmp_path / "e.png",
-                     "--size", *SMALL)
-    assert_one_error_line(result)
-    assert "stream" in result.stderr.lower()
+    view = ("--elevation", "30", "--azimuth", "20", "--window", "200", "1200")
+    whole = render(tmp_path, "whole.png", header, "--stream", "off", *view)
+    streamed = render(tmp_path, "streamed.png", header, "--stream", "on", *view)
+    assert_lit(streamed)
+    diff = np.abs(whole.astype(np.float64) - streamed)
+    # (measured: mean difference 1.79 levels of a mean of 51.5, means within 1%)
+    assert diff.mean() < 0.06 * whole.mean() and abs(whole.mean() - streamed.mean()) < 0.02 * whole.mean()

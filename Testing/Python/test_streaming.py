@@ -128,17 +128,48 @@ def test_in_core_after_streaming_reads_the_whole_volume_again(raw):
     assert np.array_equal(again, streamed)
 
 
-def test_views_off_the_slice_axis_are_refused_with_the_remedy(raw):
-    errors = []
-    for elevation, perspective in ((30.0, False), (0.0, True)):
-        mapper, vol, ren, win, _ = scene(raw, vtkSlitLightVolumeMapper.STREAMING_ON, elevation=elevation)
-        ren.GetActiveCamera().SetParallelProjection(0 if perspective else 1)
-        with reading.caught_messages(mapper) as messages:
-            assert mapper.RenderToImage(ren, vol) is None
-        errors.append(reading.best_error(messages))
-    for e in errors:
-        assert "Streaming renders views about the slice axis only" in e and "StreamingMode Off" in e
-    assert "oblique" in errors[0] and "perspective" in errors[1]
+def resliced(m, v, r):
+    m.ResliceObliqueViewsOn()  # in core: the resliced grid streaming renders slab by slab
+
+
+@pytest.mark.parametrize("azimuth, elevation", [(0.0, 30.0), (35.0, -45.0), (120.0, 60.0), (10.0, 89.0)])
+@pytest.mark.parametrize("shadows", [True, False])
+def test_oblique_views_stream_the_resliced_image(raw, azimuth, elevation, shadows):
+    # Views off the slice axis: the resliced grid's slabs are resampled from
+    # boxes of the input read through the pipeline, the same floats as in core.
+    assert_same(raw, azimuth=azimuth, elevation=elevation, shadows=shadows, configure=resliced)
+
+
+@pytest.mark.parametrize("name, configure", [
+    ("sobel", lambda m, v, r: m.SetGradientEstimatorToSobel()),
+    ("pixel planes", lambda m, v, r: m.SetPlaneSamplingToPixels()),
+    ("light at the side", lambda m, v, r: None),
+    ("no empty-space skipping", lambda m, v, r: m.EmptySpaceSkippingOff()),
+])
+def test_oblique_views_stream_across_settings(raw, name, configure):
+    light = (-150.0, 40.0, 46.0) if name == "light at the side" else None
+    assert_same(raw, azimuth=25.0, elevation=40.0, light=light,
+                configure=lambda m, v, r: (resliced(m, v, r), configure(m, v, r)))
+
+
+def test_oblique_views_read_boxes_of_the_input(raw):
+    # A streamed oblique frame asks for boxes, not the whole volume: under a
+    # budget of a few slices no request covers half the voxels.
+    mapper, vol, ren, win, reader = scene(raw, vtkSlitLightVolumeMapper.STREAMING_ON, budget=40000,
+                                          azimuth=30.0, elevation=45.0)
+    sizes = []
+    reader.AddObserver(vtkCommand.EndEvent, lambda o, e: sizes.append(o.GetOutput().GetNumberOfPoints()))
+    assert mapper.RenderToImage(ren, vol) is not None and mapper.GetLastRenderStreamed()
+    assert len(sizes) > 5 and max(sizes) < np.prod(DIMS) / 2, sizes
+
+
+def test_perspective_is_refused_with_the_remedy(raw):
+    mapper, vol, ren, win, _ = scene(raw, vtkSlitLightVolumeMapper.STREAMING_ON)
+    ren.GetActiveCamera().SetParallelProjection(0)
+    with reading.caught_messages(mapper) as messages:
+        assert mapper.RenderToImage(ren, vol) is None
+    e = reading.best_error(messages)
+    assert "Streaming renders parallel views only" in e and "perspective" in e and "StreamingMode Off" in e
 
 
 def test_progress_rises_monotonically_to_one(raw):
