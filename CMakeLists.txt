@@ -51,6 +51,16 @@ vtk_module_build(
   MODULES ${slitlight_modules}
   INSTALL_EXPORT SlitLight
   HEADERS_DESTINATION "${CMAKE_INSTALL_INCLUDEDIR}/slitlight")
+# find_package(SlitLight) from the build tree (SlitLight_DIR=<build>/lib/cmake/SlitLight)
+# and from an install.
+set(slitlight_cmake_dir "${CMAKE_INSTALL_LIBDIR}/cmake/SlitLight")
+configure_file(cmake/SlitLightConfig.cmake.in "${CMAKE_BINARY_DIR}/${slitlight_cmake_dir}/SlitLightConfig.cmake" @ONLY)
+include(CMakePackageConfigHelpers)
+write_basic_package_version_file("${CMAKE_BINARY_DIR}/${slitlight_cmake_dir}/SlitLightConfigVersion.cmake"
+  COMPATIBILITY SameMajorVersion)
+install(FILES "${CMAKE_BINARY_DIR}/${slitlight_cmake_dir}/SlitLightConfig.cmake"
+  "${CMAKE_BINARY_DIR}/${slitlight_cmake_dir}/SlitLightConfigVersion.cmake"
+  DESTINATION "${slitlight_cmake_dir}" COMPONENT development)
 
 if (SLITLIGHT_WRAP_PYTHON)
   find_package(Python3 REQUIRED COMPONENTS Interpreter Development)

@@ -5,8 +5,8 @@
 
 VOLUME is a MetaImage, NIfTI file or DICOM folder; none renders the embedded
 phantom. The head stands on a plate with a sphere beside it (ordinary VTK
-actors); the camera is parallel, the only projection in which the mapper
-intermixes opaque geometry. Drag to rotate; the arrow keys move the
+actors); the camera is parallel (the mapper intermixes opaque geometry in
+perspective too; parallel is its fastest projection). Drag to rotate; the arrow keys move the
 positional slit light in the camera's frame, so the shadows on the head move.
 
 --frames N renders N frames in the window, moving the light one step to the

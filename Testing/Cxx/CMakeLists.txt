@@ -38,3 +38,13 @@ foreach (scene IN LISTS slitlight_scenes)
     -V "${SLITLIGHT_BASELINE_DIR}/${scene}.png" -T "${CMAKE_BINARY_DIR}/Testing/Temporary" --regenerate)
 endforeach ()
 add_custom_target(slitlight_regenerate_references ${regen_commands} DEPENDS TestSlitLightScenes VERBATIM)
+
+# find_package(SlitLight) from an install, as a project outside this tree
+# uses it (README, C++). Not sanitized: the example is built without the
+# sanitizers the installed library would need.
+if (NOT SLITLIGHT_SANITIZE AND SLITLIGHT_BUILD_EXAMPLES)
+  add_test(NAME Cxx.OutOfTreeProject
+    COMMAND "${CMAKE_COMMAND}" "-DBUILD=${CMAKE_BINARY_DIR}" "-DSOURCE=${CMAKE_SOURCE_DIR}"
+      "-DWORK=${CMAKE_BINARY_DIR}/Testing/OutOfTree" "-DLIBDIR=${CMAKE_INSTALL_LIBDIR}"
+      "-DGENERATOR=${CMAKE_GENERATOR}" -P "${CMAKE_CURRENT_SOURCE_DIR}/OutOfTree.cmake")
+endif ()
