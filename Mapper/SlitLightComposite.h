@@ -79,11 +79,13 @@ struct SliceLookup
   const unsigned char *occ0 = nullptr, *occ1 = nullptr; // the slices' EmptyRadius (null: no skipping)
   const unsigned char *run0 = nullptr, *run1 = nullptr; // the slices' RunAhead (null: none)
   int bx = 0;
+  bool freeNearest = false; // a tilted plane of nearest-neighbour densities (Volume::nearest)
 
   void SetUp(const Plane& plane)
   {
     const Volume& v = *plane.vol;
     vol = &v;
+    freeNearest = S == Sampling::Free && v.nearest;
     slice = static_cast<size_t>(v.dims[0]) * v.dims[1];
     blocks = static_cast<size_t>(v.blocks[0]) * v.blocks[1];
     nz = v.dims[2];
@@ -456,11 +458,21 @@ struct SliceLookup
   {
     if (S == Sampling::Nearest)
     {
-      return d0[static_cast<size_t>(c.y + 0.5f) * nx + static_cast<size_t>(c.x + 0.5f)];
+      return d0[this->NearestAt(c)];
+    }
+    if (S == Sampling::Free && freeNearest)
+    {
+      return (f < 0.5f ? d0 : d1)[this->NearestAt(c)]; // the nearest of the two slices' voxels
     }
     const float a = this->Bilinear(d0, c);
     return S == Sampling::OnSlice ? a : Lerp(a, this->Bilinear(d1, c), f);
     // (Between and Free: linear between the two slices)
+  }
+
+  /// The voxel of a slice nearest to c (its cell [n - 0.5, n + 0.5) holds c).
+  SLITLIGHT_INLINE size_t NearestAt(const Cell& c) const
+  {
+    return static_cast<size_t>(c.y + 0.5f) * nx + static_cast<size_t>(c.x + 0.5f);
   }
 
   SLITLIGHT_INLINE float Bilinear(const float* d, const Cell& c) const
@@ -530,7 +542,11 @@ struct SliceLookup
   {
     if (S == Sampling::Nearest)
     {
-      return Load4(c0 + 3 * (static_cast<size_t>(c.y + 0.5f) * nx + static_cast<size_t>(c.x + 0.5f)));
+      return Load4(c0 + 3 * this->NearestAt(c));
+    }
+    if (S == Sampling::Free && freeNearest)
+    {
+      return Load4((f < 0.5f ? c0 : c1) + 3 * this->NearestAt(c));
     }
     const vec4a a = this->Bilinear3(c0, c);
     return S == Sampling::OnSlice ? a : Lerp4(a, this->Bilinear3(c1, c), f);

@@ -377,7 +377,7 @@ enum class Sampling
   OnSlice,
   Between,
   Nearest,
-  Free // a tilted plane (an oblique view, not resliced): trilinear everywhere
+  Free // a tilted plane (an oblique view, not resliced): trilinear (nearest: the nearest voxel)
 };
 
 /// Where the incident light comes from: no shadows (the slit's full

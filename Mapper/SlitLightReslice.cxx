@@ -9,7 +9,7 @@
 namespace slitlight
 {
 void ResampleBox(const InputBox& in, const int srcDims[3], const Prepared& grid, const int outLo[3],
-  const int outHi[3], int kBase, int threads, float* out)
+  const int outHi[3], int kBase, bool nearest, int threads, float* out)
 {
   const int components = in.components;
   const double* m = grid.toSource; // output index -> input index, row major
@@ -47,7 +47,8 @@ void ResampleBox(const InputBox& in, const int srcDims[3], const Prepared& grid,
         {
           const double q = base[r] + perX[r] * i, last = srcDims[r] - 1;
           inside = q >= -0.5 && q <= last + 0.5;
-          const double c = std::min(std::max(q, 0.0), last);
+          // (nearest: the voxel whose cell [n - 0.5, n + 0.5) holds q, weight 0)
+          const double c = std::min(std::max(nearest ? std::floor(q + 0.5) : q, 0.0), last);
           const std::ptrdiff_t n =
             std::min(static_cast<std::ptrdiff_t>(c), std::max<std::ptrdiff_t>(srcDims[r] - 2, 0));
           w[r] = static_cast<float>(c - n);
@@ -208,7 +209,7 @@ bool ResliceGrid(const ImageFrame& frame, double spacing, double maxVoxels, cons
   return true;
 }
 
-bool Reslice(const ImageFrame& frame, double spacing, int threads, double maxVoxels,
+bool Reslice(const ImageFrame& frame, double spacing, bool nearest, int threads, double maxVoxels,
   const Prepared& src, Prepared& dst, double& voxels)
 {
   if (!ResliceGrid(frame, spacing, maxVoxels, src.dims, src.indexToWorld, dst, voxels))
@@ -225,7 +226,7 @@ bool Reslice(const ImageFrame& frame, double spacing, int threads, double maxVox
     in.data = from.data();
     std::copy(src.dims, src.dims + 3, in.dims);
     in.components = components;
-    ResampleBox(in, src.dims, dst, origin, whole, 0, threads, to.data());
+    ResampleBox(in, src.dims, dst, origin, whole, 0, nearest, threads, to.data());
   };
   resample(src.density, 1, dst.density);
   if (src.colour.empty())

@@ -21,9 +21,9 @@ namespace slitlight
 bool ResliceGrid(const ImageFrame& frame, double spacing, double maxVoxels, const int srcDims[3],
   const double srcIndexToWorld[16], Prepared& dst, double& voxels);
 
-/// ResliceGrid, then src resampled into dst (linear, outside = density 0).
-/// False, with dst untouched, when the grid would be too large.
-bool Reslice(const ImageFrame& frame, double spacing, int threads, double maxVoxels,
+/// ResliceGrid, then src resampled into dst (ResampleBox; outside =
+/// density 0). False, with dst untouched, when the grid would be too large.
+bool Reslice(const ImageFrame& frame, double spacing, bool nearest, int threads, double maxVoxels,
   const Prepared& src, Prepared& dst, double& voxels);
 
 /// Input voxels [lo, lo + dims) (index units of an input of srcDims),
@@ -40,10 +40,12 @@ struct InputBox
 /// resampled from `in`, which must hold every input voxel they read
 /// (InputFootprint). Written to out, whose voxel (i, j, k) is at
 /// components * (((k - kBase) * ny + j) * nx + i); voxels outside the input
-/// are left as they are. Trilinear; as vtkImageReslice's border, a point
-/// within half a voxel outside the input takes the nearest face's value.
+/// are left as they are. Trilinear, or the nearest input voxel's value
+/// (nearest interpolation: no second interpolation of interpolated
+/// values); as vtkImageReslice's border, a point within half a voxel
+/// outside the input takes the nearest face's value.
 void ResampleBox(const InputBox& in, const int srcDims[3], const Prepared& grid, const int outLo[3],
-  const int outHi[3], int kBase, int threads, float* out);
+  const int outHi[3], int kBase, bool nearest, int threads, float* out);
 
 /// A box of output voxels and the input voxels it reads.
 struct Brick

@@ -133,6 +133,7 @@ struct vtkSlitLightVolumeMapper::Internals
   std::array<double, 9> reslicedOrientation{};
   std::array<double, 16> reslicedSourceMatrix{};
   vtkMTimeType reslicedFrom = 0;
+  bool reslicedNearest = false; // resliced with nearest-neighbour values
   vtkDataArray* scalarsUsed = nullptr;
   vtkImageData* inputUsed = nullptr;
   vtkAlgorithm* failedSource = nullptr; // the input's source whose last update failed
@@ -1072,14 +1073,15 @@ bool vtkSlitLightVolumeMapper::UpdateReslice(FrameState& f)
     }
     return true;
   };
+  const bool nearest = f.property->GetInterpolationType() == VTK_NEAREST_INTERPOLATION;
   if (impl.reslicedFrom == impl.source.builtFrom && same(orientation.data(), impl.reslicedOrientation.data(), 9) &&
-    same(sourceMatrix.data(), impl.reslicedSourceMatrix.data(), 16))
+    same(sourceMatrix.data(), impl.reslicedSourceMatrix.data(), 16) && impl.reslicedNearest == nearest)
   {
     return true;
   }
   double voxels = 0.0;
   impl.reslicedFrom = 0; // (the old grid is freed before the new one is made: never two alive)
-  if (!slitlight::Reslice(frame, f.minSpacing, this->NumberOfThreads, kMaxReslicedVoxels(impl.source),
+  if (!slitlight::Reslice(frame, f.minSpacing, nearest, this->NumberOfThreads, kMaxReslicedVoxels(impl.source),
         impl.source, impl.resliced, voxels))
   {
     vtkErrorMacro("This view reslices the volume onto "
@@ -1089,6 +1091,7 @@ bool vtkSlitLightVolumeMapper::UpdateReslice(FrameState& f)
   }
   impl.reslicedOrientation = orientation;
   impl.reslicedSourceMatrix = sourceMatrix;
+  impl.reslicedNearest = nearest;
   impl.reslicedFrom = impl.source.builtFrom;
   return true;
 }
@@ -2078,8 +2081,9 @@ bool vtkSlitLightVolumeMapper::SetUpComponents(FrameState& f)
       std::copy(impl.source.dims, impl.source.dims + 3, cp.source[n].dims);
       std::copy(impl.source.indexToWorld, impl.source.indexToWorld + 16, cp.source[n].indexToWorld);
       double voxels = 0.0;
-      slitlight::Reslice(f.frame, f.minSpacing, this->NumberOfThreads, kMaxReslicedVoxels(impl.source),
-        cp.source[n], cp.resliced[n], voxels); // (the volume's own reslice fitted: this one does)
+      slitlight::Reslice(f.frame, f.minSpacing,
+        f.property->GetInterpolationType() == VTK_NEAREST_INTERPOLATION, this->NumberOfThreads,
+        kMaxReslicedVoxels(impl.source), cp.source[n], cp.resliced[n], voxels); // (the volume's own reslice fitted: this one does)
       cp.reslicedKey[n] = key;
     }
     const bool sobel = this->GradientEstimator == SOBEL;
@@ -2393,6 +2397,7 @@ bool vtkSlitLightVolumeMapper::ResliceSlab(FrameState& f, int kLo, int kHi)
   }
   d.resize((kHi - kLo + 1) * slice);
   std::fill(d.begin() + (first - kLo) * slice, d.end(), 0.0f);
+  const bool nearest = f.property->GetInterpolationType() == VTK_NEAREST_INTERPOLATION;
   impl.slabLo = kLo;
   impl.slabHi = -1; // (until every brick is in)
   for (const slitlight::Brick& b :
@@ -2410,7 +2415,7 @@ bool vtkSlitLightVolumeMapper::ResliceSlab(FrameState& f, int kLo, int kHi)
       in.lo[r] = b.inLo[r];
       in.dims[r] = b.inHi[r] - b.inLo[r] + 1;
     }
-    slitlight::ResampleBox(in, impl.source.dims, grid, b.outLo, b.outHi, kLo, this->NumberOfThreads, d.data());
+    slitlight::ResampleBox(in, impl.source.dims, grid, b.outLo, b.outHi, kLo, nearest, this->NumberOfThreads, d.data());
   }
   impl.slabHi = kHi;
   return true;

@@ -145,6 +145,7 @@ def test_oblique_views_stream_the_resliced_image(raw, azimuth, elevation, shadow
     ("pixel planes", lambda m, v, r: m.SetPlaneSamplingToPixels()),
     ("light at the side", lambda m, v, r: None),
     ("no empty-space skipping", lambda m, v, r: m.EmptySpaceSkippingOff()),
+    ("nearest", lambda m, v, r: v.GetProperty().SetInterpolationTypeToNearest()),
 ])
 def test_oblique_views_stream_across_settings(raw, name, configure):
     light = (-150.0, 40.0, 46.0) if name == "light at the side" else None

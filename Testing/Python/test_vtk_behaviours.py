@@ -571,14 +571,17 @@ def test_scalar_types_mip(dtype):
     check(simple(blobs(dtype, scale, offset), p, "MaximumIntensity"))
 
 
-NEAREST_RESLICED = ("nearest interpolation on the resliced path (a view out of the slice planes): RMS 70 vs "
-                    "the GPU's 30 (24x20x18 voxels, azimuth 30, elevation 20); the direct path matches")
+NEAREST_RESLICED = ("nearest interpolation seen out of the slice planes (tilted planes): RMS 38.6 vs the GPU's 30.1 "
+                    "(24x20x18 voxels, azimuth 30, elevation 20; 65.9 while tilted planes ignored nearest); the "
+                    "rays' sampling phase at a step of one big voxel: at SampleDistance 0.5 it passes (18.3 vs 24.3)")
 
 
-@pytest.mark.parametrize("nearest, azimuth, elevation", [
-    (False, 0.0, 0.0), (True, 0.0, 0.0),
-    pytest.param(True, 30.0, 20.0, marks=pytest.mark.xfail(strict=True, raises=AssertionError, reason=NEAREST_RESLICED))])
-def test_interpolation_type(nearest, azimuth, elevation):
+@pytest.mark.parametrize("nearest, azimuth, elevation, step", [
+    (False, 0.0, 0.0, None), (True, 0.0, 0.0, None),
+    (True, 30.0, 20.0, 0.5),  # (RMS 18.3 vs the GPU's 24.3; 65.9 while tilted planes ignored nearest)
+    pytest.param(True, 30.0, 20.0, None,
+                 marks=pytest.mark.xfail(strict=True, raises=AssertionError, reason=NEAREST_RESLICED))])
+def test_interpolation_type(nearest, azimuth, elevation, step):
     # TestFixedPointRayCasterNearest / TestFixedPointRayCasterLinear, on big voxels (24x20x18).
     # FP's nearest truncates its fixed-point position (no + 0.5 in
     # vtkFixedPointVolumeRayCastMapper.cxx): its voxel i covers [i, i + 1), the GPU's and ours
@@ -590,7 +593,7 @@ def test_interpolation_type(nearest, azimuth, elevation):
     p = prop(400.0, 600.0, 1.0, nearest=nearest)
 
     def build(kind):
-        return [volume(kind, fp_image if kind == "fp" else image, p)], []
+        return [volume(kind, fp_image if kind == "fp" else image, p, sample_distance=step)], []
 
     check(render(build, camera=lambda ren, v: scenes.look_at_volume(ren, image, azimuth, elevation)))
 
