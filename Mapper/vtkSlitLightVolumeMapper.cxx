@@ -398,8 +398,11 @@ struct vtkSlitLightVolumeMapper::FrameState
   bool perspective = false;
   vtkNew<vtkMatrix4x4> sampleToPhysical, indexToWorld;
   double minSpacing = 1.0, step = 1.0, imageStep = 1.0;
-  // World units per data unit: the volume matrix's scale. VTK's CPU and GPU
-  // mappers take SampleDistance and ScalarOpacityUnitDistance in data units.
+  // World units per data unit along the view direction: the volume matrix's
+  // scale along it (ScaleAlong). VTK's CPU and GPU mappers take
+  // SampleDistance and ScalarOpacityUnitDistance in data units. (The light
+  // rays' extinction takes it too: exact for a headlight, an approximation
+  // for other lights under an anisotropic scale.)
   double dataToWorld = 1.0;
   slitlight::ImageFrame pixels, frame;
   slitlight::ImageGrid grid;
@@ -765,6 +768,33 @@ double VolumeScale(vtkMatrix4x4* m)
   const double s = std::cbrt(std::abs(vtkMath::Determinant3x3(a)));
   return std::isfinite(s) && s > 0.0 ? s : 1.0;
 }
+
+/// The world length of one data unit along world direction d (unit): 1 /
+/// |A^-1 d| for the volume matrix's 3x3 A. A step of SampleDistance data
+/// units along the view, as vtkFixedPointVolumeRayCastMapper casts its rays
+/// in the data's coordinates (an anisotropic scale: per direction, not the
+/// mean). VolumeScale when singular.
+double ScaleAlong(vtkMatrix4x4* m, const double d[3])
+{
+  double a[3][3], inv[3][3];
+  for (int r = 0; r < 3; ++r)
+  {
+    for (int c = 0; c < 3; ++c)
+    {
+      a[r][c] = m->GetElement(r, c);
+    }
+  }
+  const double det = vtkMath::Determinant3x3(a);
+  if (!(std::abs(det) > 0.0) || !std::isfinite(det))
+  {
+    return VolumeScale(m);
+  }
+  vtkMath::Invert3x3(a, inv);
+  double e[3];
+  vtkMath::Multiply3x3(inv, d, e);
+  const double s = 1.0 / vtkMath::Norm(e);
+  return std::isfinite(s) && s > 0.0 ? s : VolumeScale(m);
+}
 }
 
 bool vtkSlitLightVolumeMapper::SetUpCamera(FrameState& f)
@@ -795,7 +825,8 @@ bool vtkSlitLightVolumeMapper::SetUpCamera(FrameState& f)
   vtkMatrix4x4::Multiply4x4(f.input->GetIndexToPhysicalMatrix(), offset, f.sampleToPhysical);
   // Index -> world: the volume's matrix times that.
   vtkMatrix4x4::Multiply4x4(f.vol->GetMatrix(), f.sampleToPhysical, f.indexToWorld);
-  f.dataToWorld = VolumeScale(f.vol->GetMatrix());
+  // (a perspective camera: along its centre ray)
+  f.dataToWorld = ScaleAlong(f.vol->GetMatrix(), f.parallel->GetDirectionOfProjection());
   Internals& impl = *this->Impl;
   std::copy(&f.indexToWorld->Element[0][0], &f.indexToWorld->Element[0][0] + 16, impl.source.indexToWorld);
   f.minSpacing = VTK_DOUBLE_MAX;

@@ -124,8 +124,9 @@ public:
   ///@{
   /**
    * Distance between samples along the view rays, in data units (the
-   * input's coordinates: the vtkVolume's scale multiplies it, as it does the
-   * property's ScalarOpacityUnitDistance, as in VTK's mappers). 0 (the
+   * input's coordinates: the vtkVolume's scale along the view direction
+   * multiplies it, as it does the property's ScalarOpacityUnitDistance, as
+   * in VTK's mappers). 0 (the
    * default) means the smallest voxel spacing over SamplesPerVoxel.
    */
   vtkSetClampMacro(SampleDistance, double, 0.0, VTK_DOUBLE_MAX);

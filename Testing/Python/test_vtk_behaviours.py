@@ -375,10 +375,9 @@ RESLICED = ("a vtkVolume rotation out of the slice axis (resliced path): RMS {} 
     # vtkVolume scale: opacity and SampleDistance per data unit, as FP and the GPU
     # (per world unit before: SetScale(1.5) gave RMS 15.4 vs the GPU's 8.8).
     ("scale", False),
-    pytest.param("scale-anisotropic", False, marks=pytest.mark.xfail(strict=True, raises=AssertionError, reason=(
-        "an anisotropic vtkVolume scale: opacity is taken per data unit with the matrix's mean scale "
-        "(the cube root of its determinant), not per direction: SetScale(1.5, 0.8, 1.2) RMS 15.7 vs "
-        "the GPU's 10.8")))])
+    # (per data unit along the view: with the matrix's mean scale, the cube root of its
+    # determinant, SetScale(1.5, 0.8, 1.2) gave RMS 15.7 vs the GPU's 10.8)
+    ("scale-anisotropic", False)])
 def test_volume_matrix(how, shade):
     # TestGPURayCastVolumeRotation, TestGPURayCastOrientedVolume, TestGPURayCastVolumeScale,
     # TestGPURayCastCameraInsideTransformation, TestGPURayCastCropping (SetUserTransform)
