@@ -46,7 +46,9 @@ struct ComponentSampler
   glm::mat3 toView{ 1.0f };
   const FillLights* fill = nullptr;
 
-  float At(double x, double y, float incident, double u, double t, glm::vec3* e) const
+  /// `along`: how much of the slit light's path through the step runs
+  /// along the view (AlongView; LitAcross).
+  float At(double x, double y, float incident, double u, double t, glm::vec3* e, double along = 1.0) const
   {
     float sum = 0.0f, sum2 = 0.0f;
     glm::vec3 light(0.0f);
@@ -64,7 +66,8 @@ struct ComponentSampler
       {
         continue;
       }
-      const Sample smp = FromTables(*k.tab, idx);
+      Sample smp = FromTables(*k.tab, idx);
+      smp.lit *= LitAcross(smp.alpha, along);
       sum += smp.alpha;
       sum2 += smp.alpha * smp.alpha;
       if (e)
@@ -132,7 +135,8 @@ void Renderer::ComponentsPlane(const detail::Plane& plane, const CompositePlane&
       const double t = depth(k);
       const glm::dvec3 p = this->At(cp.base, i * view.du, t);
       glm::vec3 e;
-      const float alpha = sampler.At(p.x, p.y, opt.shadows ? s.field[at] : 1.0f, i * view.du, t, &e);
+      const float alpha = sampler.At(p.x, p.y, opt.shadows ? s.field[at] : 1.0f, i * view.du, t, &e,
+        opt.shadows ? detail::AlongView(light, i * view.du, t) : 1.0); // (unshadowed: lit weight 1)
       for (int c = 0; c < 3; ++c)
       {
         rgb[c] += T * e[c];

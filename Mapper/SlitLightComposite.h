@@ -1071,7 +1071,9 @@ void Renderer::General(const detail::Plane& plane, const CompositePlane& cp,
       {
         const double t = depth(k);
         const glm::dvec3 p = c0 + t * view.depthStep;
-        em.Defer(batch, rays, i - cp.iLo, idx, s.field[at], look, look.Locate(p.x, p.y),
+        // (a light across the view: not through the step's own material, LitAcross)
+        const float incident = s.field[at] * detail::LitAcross(viewAlpha[idx], detail::AlongView(light, i * view.du, t));
+        em.Defer(batch, rays, i - cp.iLo, idx, incident, look, look.Locate(p.x, p.y),
           static_cast<float>(i * view.du), static_cast<float>(t));
       }
     }

@@ -618,6 +618,33 @@ inline double SelfShadowing(double alpha)
   return 1.0 - 0.5 * alpha;
 }
 
+/// How much of a light's path through a view sample's step runs along
+/// the view (either way) rather than across it, at (u, t) of a plane lit
+/// by `l`: 1 within 45 degrees of the view, falling as the tangent of
+/// its angle to the columns to 0 for a light across the view.
+inline double AlongView(const Light& l, double u, double t)
+{
+  const double dx = l.positional ? u - l.position.x : l.direction.x;
+  const double dy = l.positional ? t - l.position.y : l.direction.y;
+  const double ax = std::abs(dx), ay = std::abs(dy);
+  return ay >= ax ? 1.0 : ay / ax; // (at the slit, 0 / 0: 1)
+}
+
+/// The factor on the light a sample of view opacity alpha reads, for a
+/// light `along` (AlongView) the view. The tables weigh what a sample
+/// returns by SelfShadowing(alpha): its own step's absorption of a light
+/// that crosses the step along the view. A light across the view reaches
+/// every depth of the step through the columns beside it, whose
+/// absorption the sweep carries already, not through the step: weighed
+/// by 1 - alpha / 2 again, a light beside the head came out darker the
+/// longer the step (0.837 of the Reference's brightness at Balanced, one
+/// sample a voxel, on CThead: bench/presets_shadows.py).
+inline float LitAcross(float alpha, double along)
+{
+  return along >= 1.0 ? 1.0f
+                      : static_cast<float>(SelfShadowing(along * alpha) / SelfShadowing(alpha));
+}
+
 /// An explicit f_s (per ScalarOpacityUnitDistance `unit`) over a step ds
 /// through extinction sigma (per world unit), seen through the step's own
 /// absorption: f_s / unit * (1 - e^(-sigma ds)) / sigma.

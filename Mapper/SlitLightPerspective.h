@@ -321,6 +321,10 @@ void Renderer::FanRow(const Fan& fan, float* out, Scratch& s) const
       }
       // The step along this column's ray is longer than dt by its slope.
       detail::Sample smp = detail::StepSample(*tab, idx, this->FanStep(f, i), opt.shadows);
+      if (opt.shadows)
+      {
+        smp.lit = static_cast<float>(detail::SelfShadowing(detail::AlongView(f.light, u, t) * smp.alpha)); // (LitAcross)
+      }
       const float incident = lightAt(k, u, t);
       auto gradient = [&]() {
         return glm::vec3(gradientToPlane * glm::dvec3(plane.Gradient(p.x, p.y)));

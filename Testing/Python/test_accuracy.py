@@ -238,3 +238,39 @@ def test_tilted_planes_in_place_match_the_planar_image():
     e_in_place, e_resliced = rms(in_place, ref), rms(resliced, ref)
     assert e_in_place < 1e-3, e_in_place
     assert e_in_place < 0.5 * e_resliced, (e_in_place, e_resliced)
+
+
+def light_off_the_view(sc, degrees, positional):
+    """A light in the view plane `degrees` off the view direction, from the
+    left: directional, or positional two volume widths (96 units) away."""
+    from vtkmodules.vtkRenderingCore import vtkLight
+
+    cam = sc.ren.GetActiveCamera()
+    fp = np.array(cam.GetFocalPoint())
+    dop = fp - np.array(cam.GetPosition())
+    dop /= np.linalg.norm(dop)
+    right = np.cross(dop, cam.GetViewUp())
+    d = math.cos(math.radians(degrees)) * dop + math.sin(math.radians(degrees)) * right
+    light = vtkLight()
+    light.SetLightTypeToSceneLight()
+    light.SetPositional(1 if positional else 0)
+    light.SetConeAngle(180.0)
+    light.SetPosition(*(fp - (96.0 if positional else 1.0) * d))
+    light.SetFocalPoint(*fp)
+    sc.ren.AddLight(light)
+
+
+# A light across the view reaches a sample's step through the columns beside
+# it, not through the step's own material (Renderer::LitAcross): weighed by
+# the step's self-shadowing 1 - alpha / 2 as a light along the view is, the
+# lit side came out darker the longer the step. Balanced / Reference mean
+# brightness, measured: 0.745 (directional) and 0.760 (positional) before
+# the fix, 0.983 and 1.029 after.
+@pytest.mark.parametrize("positional", [False, True], ids=["directional", "positional"])
+def test_balanced_keeps_the_references_brightness_under_a_light_across_the_view(positional):
+    sc = Scene()
+    light_off_the_view(sc, 80.0, positional)
+    ref = sc.render(sc.mapper.PRESET_REFERENCE)[..., :3].mean()
+    balanced = sc.render(sc.mapper.PRESET_BALANCED)[..., :3].mean()
+    assert ref > 0.02
+    assert balanced / ref == pytest.approx(1.0, abs=0.05)

@@ -61,8 +61,10 @@ def test_zero_absorption_is_scattering_only_and_casts_no_shadow():
 @pytest.mark.parametrize("travel", [(0.0, 1.0, 0.0), (1.0, 0.0, 0.0)], ids=["headlight", "from the left"])
 def test_full_absorption_shows_and_lights_only_the_first_plane(travel):
     # f_a = 1 everywhere: the view sees the first sample only (alpha 1) and
-    # the light lights only the first voxels it meets; an opaque lit step
-    # returns half its light (the self-shadowing within a step, 1 - a/2).
+    # the light lights only the first voxels it meets; an opaque step lit
+    # along the view returns half its light (the self-shadowing within a
+    # step, 1 - a/2); lit across the view, through the columns beside it
+    # and not through its own step (Renderer::LitAcross), all of it.
     s = slab(16, 1.0)
     directional(s.ren, travel)
     img = s.render()
@@ -72,7 +74,7 @@ def test_full_absorption_shows_and_lights_only_the_first_plane(travel):
         np.testing.assert_allclose(img[..., 0], 0.5, rtol=1e-6)  # every front sample is lit
     else:
         # light from the left: the front plane's first column takes it all
-        assert row[0] == pytest.approx(0.5, rel=1e-6)
+        assert row[0] == pytest.approx(1.0, rel=1e-6)
         assert (row[2:] == 0.0).all()
 
 
@@ -329,12 +331,14 @@ def test_light_behind_a_slab_matches_the_closed_form():
 
 
 def test_light_from_the_side_decays_across_the_columns():
-    # Travelling along +x, column i is lit through i columns: (1 - (1-a)^N) (1 - a/2) (1-a)^i.
+    # Travelling along +x, column i is lit through i columns at every depth:
+    # (1 - (1-a)^N) (1-a)^i, with no self-shadowing of a sample's own step
+    # (1 - a/2 is a light's along the view; Renderer::LitAcross).
     alpha, n = 0.1, 16
     s = slab(n, alpha)
     directional(s.ren, (1.0, 0.0, 0.0))
     row = s.render()[4, :, 0]
-    expected = (1 - (1 - alpha) ** n) * (1 - alpha / 2) * (1 - alpha) ** np.arange(16)
+    expected = (1 - (1 - alpha) ** n) * (1 - alpha) ** np.arange(16)
     np.testing.assert_allclose(row, expected, rtol=1e-5)
 
 
