@@ -238,7 +238,15 @@ struct SliceLookup
       {
         return b;
       }
-      b += static_cast<Real>(this->SquareExit(c, r - 1, per)) * (nudge > 0 ? 1 : -1) + Real(1e-3) * nudge;
+      const Real next = b + static_cast<Real>(this->SquareExit(c, r - 1, per)) * (nudge > 0 ? 1 : -1) + Real(1e-3) * nudge;
+      if (next == b)
+      {
+        // On a square's edge far from the origin the nudge is below b's
+        // rounding (float beyond about 1000 voxels): the walk would stand
+        // still for ever. Occupied is the safe answer (the line is sampled).
+        return b;
+      }
+      b = next;
     }
     return b;
   }

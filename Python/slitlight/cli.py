@@ -445,7 +445,9 @@ def render_command(args):
         scenes.write_file(out, png)
     except OSError as e:
         raise CliError(f"cannot write {out}: {e.strerror or e}") from None
-    print(f"wrote {out} ({width}x{height}) in {mapper.GetLastRenderTime():.3f} s")
+    slabs = mapper.GetLastSlabCount()
+    streamed = f", streamed in {slabs} slab{'' if slabs == 1 else 's'}" if mapper.GetLastRenderStreamed() else ""
+    print(f"wrote {out} ({width}x{height}) in {mapper.GetLastRenderTime():.3f} s{streamed}")
     return 0
 
 

@@ -14,7 +14,7 @@ import pytest
 
 DATA = os.environ.get("SLITLIGHT_DATA", "")
 SMALL = ("96", "96")
-WROTE = re.compile(r"^wrote (?P<path>.+) \((?P<w>\d+)x(?P<h>\d+)\) in (?P<t>\d+\.\d+) s$")
+WROTE = re.compile(r"^wrote (?P<path>.+) \((?P<w>\d+)x(?P<h>\d+)\) in (?P<t>\d+\.\d+) s(, streamed in (?P<slabs>\d+) slabs?)?$")
 
 
 def run_cli(*args, timeout=300):
@@ -38,12 +38,17 @@ def read_png(path):
     return pixels[::-1, :, :3].astype(float)
 
 
-def render(tmp_path, name, *args, size=SMALL):
+def render(tmp_path, name, *args, size=SMALL, timeout=300):
     """Renders to tmp_path/name with the given options; the PNG as an array."""
     out = tmp_path / name
-    result = run_cli("render", *args, "--size", *size, "-o", out)
+    result = run_cli("render", *args, "--size", *size, "-o", out, timeout=timeout)
     assert result.returncode == 0, result.stderr
     assert "Traceback" not in result.stderr
+    args = [str(a) for a in args]
+    if "--stream" in args and args[args.index("--stream") + 1] != "auto":
+        # (the CLI says when the mapper streamed, and in how many slabs)
+        match = WROTE.match(result.stdout.strip())
+        assert match and (match["slabs"] is not None) == (args[args.index("--stream") + 1] == "on"), result.stdout
     return read_png(out)
 
 
@@ -550,3 +555,20 @@ def test_stream_renders_views_off_the_slice_axis(tmp_path):
     diff = np.abs(whole.astype(np.float64) - streamed)
     # (measured: mean difference 1.79 levels of a mean of 51.5, means within 1%)
     assert diff.mean() < 0.06 * whole.mean() and abs(whole.mean() - streamed.mean()) < 0.02 * whole.mean()
+
+
+def test_a_plane_thousands_of_voxels_wide_renders(tmp_path):
+    # 2600 x 2600 slices, a side light: the light's empty-space walk stood still
+    # for ever on a block's edge where its float nudge (1e-4 voxel) fell below
+    # the rounding of positions beyond ~2000 voxels (FirstOccupied); 0.7 s now.
+    # (4 slices 600 apart: the ring seen from its side fills the picture)
+    n, nz = 2600, 4
+    y, x = np.mgrid[0:n, 0:n].astype(np.float32)
+    d = np.hypot(x - 0.5 * (n - 1), y - 0.5 * (n - 1))
+    ring = (1200.0 * np.exp(-((d - 0.42 * n) / (0.025 * n)) ** 2)).astype(np.uint16)
+    (tmp_path / "wide.raw").write_bytes(np.repeat(ring[None], nz, axis=0).tobytes())
+    header = tmp_path / "wide.mhd"
+    header.write_text(f"ObjectType = Image\nNDims = 3\nDimSize = {n} {n} {nz}\nElementType = MET_USHORT\n"
+                      "ElementSpacing = 1 1 600\nElementByteOrderMSB = False\nElementDataFile = wide.raw\n")
+    rgb = render(tmp_path, "wide.png", header, "--preset", "balanced", "--window", "200", "1200", timeout=60)
+    assert (rgb.max(axis=2) > 10).mean() > 0.02, "the ring is drawn"
