@@ -136,3 +136,14 @@ def test_accuracy_quick(tmp_path):
     for r in rows:
         assert float(r[3]) >= 0 and float(r[4]) >= 0, r
     assert "halving its step" in text and "observed order" in text
+
+
+def test_larger_than_ram_bench_runs_and_prints_its_table(tmp_path):
+    # bench/larger_than_ram.py at a thousandth of RAM (24 MB here, in core):
+    # the command line's exit, the table's one row; the files are removed.
+    script = os.path.join(SOURCE_DIR, "bench", "larger_than_ram.py")
+    text = run_bench(["--dir", str(tmp_path), "--ram-multiple", "0.001"], script=script)
+    assert "exit 0" in text and "| file / RAM |" in text, text
+    row = [l for l in text.splitlines() if l.startswith("| 0.00")]
+    assert len(row) == 1, text
+    assert os.listdir(tmp_path) == []
