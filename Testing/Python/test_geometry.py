@@ -168,3 +168,75 @@ def test_a_scaled_volume_seen_scaled_gives_the_same_image(shadows):
     a, b = images
     assert a[..., 3].max() > 0.5
     assert np.abs(a - b).max() < 1e-3
+
+
+def _first_sample_scalar(clip=(), azimuth=0.0, components=1):
+    """Shadows off, an opaque volume whose scalar is its y index (red = scalar /
+    40), seen along +y: the centre pixel's red is the scalar at its column's
+    first sample (clip: y values kept above (normal +1) or below (-1))."""
+    from vtkmodules.vtkCommonDataModel import vtkPiecewiseFunction, vtkPlane
+    from vtkmodules.vtkRenderingCore import vtkColorTransferFunction, vtkVolumeProperty
+
+    from vtkmodules.util.numpy_support import numpy_to_vtk
+
+    y = np.mgrid[0:8, 0:40, 0:40][1].astype(np.float32)
+    image = volume_from_array(y)
+    if components == 2:
+        both = np.stack([y, np.zeros_like(y)], axis=-1).reshape(-1, 2)
+        image.GetPointData().SetScalars(numpy_to_vtk(np.ascontiguousarray(both), deep=1))
+    p = vtkVolumeProperty()
+    p.SetIndependentComponents(1)
+    p.SetInterpolationTypeToLinear()
+    for c in range(components):
+        o = vtkPiecewiseFunction()
+        o.AddPoint(-1.0, 1.0 if c == 0 else 0.0)
+        o.AddPoint(100.0, 1.0 if c == 0 else 0.0)
+        col = vtkColorTransferFunction()
+        col.AddRGBPoint(0.0, 0.0, 0.0, 0.0)
+        col.AddRGBPoint(40.0, 1.0, 1.0, 1.0)
+        p.SetScalarOpacity(c, o)
+        p.SetColor(c, col)
+        p.SetScalarOpacityUnitDistance(c, 1e-6)
+        p.SetComponentWeight(c, 1.0)
+    ren, win = scenes.make_renderer(64, 16)
+    vol, m = scenes.volume_actor(image, p)
+    ren.AddVolume(vol)
+    m.ShadowsOff()
+    m.SetSampleDistance(1.0)
+    m.SetPlaneSamplingToPixels()
+    scenes.look_at_volume(ren, image, azimuth, 0.0)
+    for at, normal in clip:
+        plane = vtkPlane()
+        plane.SetOrigin(0.0, at, 0.0)
+        plane.SetNormal(0.0, normal, 0.0)
+        m.AddClippingPlane(plane)
+    img = scenes.image_to_numpy(m.RenderToImage(ren, vol))
+    _keep.append((ren, win, vol, m))
+    return float(img[8, 32, 0]) * 40.0, int((img[..., 3] > 0).sum())
+
+
+_keep = []  # (windows stay alive until the process ends)
+
+
+@pytest.mark.parametrize("azimuth", [0.0, 30.0])
+@pytest.mark.parametrize("at", [10.3, 10.5, 10.7])
+def test_shadows_off_columns_start_at_a_clipping_plane_deep_inside(at, azimuth):
+    # As VTK's ray casters, a column's first sample is at its entry into the
+    # kept region (Renderer::EntryPhase): scalar = the plane's y (+ 1e-4 of a
+    # step inside). Before, only a plane within a step of the volume's face
+    # was honoured: 11.0 for 10.3 and 10.5, 11.7 for 10.7.
+    scalar, _ = _first_sample_scalar(clip=[(at, 1.0)], azimuth=azimuth)
+    assert scalar == pytest.approx(at, abs=0.02)
+
+
+def test_shadows_off_a_clipped_slab_thinner_than_a_step_is_drawn():
+    # (10.2, 10.8) kept: every column takes one sample at 10.2 (none before)
+    scalar, drawn = _first_sample_scalar(clip=[(10.2, 1.0), (10.8, -1.0)])
+    assert drawn > 0 and scalar == pytest.approx(10.2, abs=0.02)
+
+
+def test_shadows_off_a_transparent_second_component_starts_its_columns_alike():
+    # ComponentsPlane samples at the same entry as the one-component path.
+    one = _first_sample_scalar(clip=[(10.3, 1.0)], azimuth=30.0)
+    two = _first_sample_scalar(clip=[(10.3, 1.0)], azimuth=30.0, components=2)
+    assert two[0] == pytest.approx(one[0], abs=1e-4) and two[1] == one[1]
