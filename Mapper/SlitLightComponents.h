@@ -99,8 +99,7 @@ void Renderer::ComponentsPlane(const detail::Plane& plane, const CompositePlane&
   }
   const int w = view.width;
   const double term = opt.termination;
-  // (shadows off, each column's samples start at its entry: Scratch::colPhase)
-  auto depth = [&](int i, int k) { return view.tMin + (k + s.colPhase[i]) * view.dt; };
+  auto depth = [&](int k) { return view.tMin + k * view.dt; };
   // The samples that hold something (index 0, else -1), up to where each
   // view ray is opaque: the only ones the light field needs.
   s.index.resize(static_cast<size_t>(cp.nT) * w);
@@ -111,7 +110,7 @@ void Renderer::ComponentsPlane(const detail::Plane& plane, const CompositePlane&
     int k = s.colFirst[i];
     while (k <= s.colLast[i] && detail::Open(T, term))
     {
-      const glm::dvec3 p = this->At(cp.base, i * view.du, depth(i, k));
+      const glm::dvec3 p = this->At(cp.base, i * view.du, depth(k));
       const float alpha = sampler.At(p.x, p.y, 1.0f, 0.0, 0.0, nullptr);
       s.index[static_cast<size_t>(k++) * w + i] = alpha > 0.0f ? 0 : -1;
       T *= 1.0 - alpha;
@@ -133,7 +132,7 @@ void Renderer::ComponentsPlane(const detail::Plane& plane, const CompositePlane&
       {
         continue;
       }
-      const double t = depth(i, k);
+      const double t = depth(k);
       const glm::dvec3 p = this->At(cp.base, i * view.du, t);
       glm::vec3 e;
       const float alpha = sampler.At(p.x, p.y, opt.shadows ? s.field[at] : 1.0f, i * view.du, t, &e,

@@ -957,27 +957,11 @@ private:
     // (1e-6 of a step: rounding of world coordinates far from the origin, 2e-9 at 1e7)
     first = std::max(0, static_cast<int>(std::ceil((lo - view.tMin) * box.perDt - 1e-6)));
     last = std::min(nT - 1, static_cast<int>(std::floor((hi - view.tMin) * box.perDt + 1e-6)));
-    if (phase && !opt.shadows && first <= last)
+    if (phase && !opt.shadows)
     {
-      this->EntryPhase(lo, this->RegionEntry(p, lo), first, last, box, *phase);
+      const double d = (this->RegionEntry(p, lo) - view.tMin) * box.perDt - first; // (-1, 0], but for rounding
+      *phase = d > -1.0 && d < 0.0 ? static_cast<float>(d) : 0.0f;
     }
-  }
-
-  /// Shadows off: column samples [first, last] moved so that the first lies
-  /// at depth `entry` (its entry into the kept region), phase in (-1, 0]
-  /// steps off the planes' grid; a clipping plane or cropped box entered
-  /// later than the volume starts the samples there.
-  void EntryPhase(double lo, double entry, int& first, int last, const ColumnBox& box, float& phase) const
-  {
-    // (1e-4 of a step inside a clipping plane or cropped box entered after
-    // the volume: a sample exactly on it may round to its far side)
-    const double e = (entry - view.tMin) * box.perDt + (entry > lo ? 1e-4 : 0.0);
-    if (e > first)
-    {
-      first = e > last ? last + 1 : std::max(first, static_cast<int>(std::ceil(e - 1e-6)));
-    }
-    const double d = e - first; // (-1, 0], but for rounding
-    phase = d > -1.0 && d < 0.0 ? static_cast<float>(d) : 0.0f;
   }
 
   /// Where the view ray from index point p (p + t depthStep) enters what
