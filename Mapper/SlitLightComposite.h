@@ -940,7 +940,7 @@ void Renderer::Composite(const detail::Plane& plane, const CompositePlane& cp, S
       float lightT = 1.0f; // ABSORP_PATH1 of this column's light ray
       for (int k = s.colFirst[i]; k <= s.colLast[i] && detail::Open(ray.T, termAcc);)
       {
-        const float fk = static_cast<float>(k) + s.colPhase[i];
+        const float fk = static_cast<float>(k);
         const glm::vec3 p = c0 + fk * depthStep;
         if (S == Sampling::Free)
         {

@@ -457,12 +457,6 @@ struct Scratch
   std::vector<int> index;                 // general case: the samples' table entries (-1: nothing there)
   std::vector<float> field;               // general case: light reaching each sample
   std::vector<int> colFirst, colLast;     // depth samples inside the volume, per column
-  // Per column, in steps (-1, 0]: where its first sample lies before the
-  // planes' grid so that it is at the column's entry into the volume, as
-  // VTK's ray casters start each ray. Shadows off only (then columns run
-  // alone): with shadows every light path samples the planes' common grid,
-  // so that a headlight and a light just off the view give the same image.
-  std::vector<float> colPhase;
   // Perspective: the samples the view rays reach that hold something, column
   // by column (column i's from fanStart[i]), and the light reaching each.
   struct FanSample
@@ -924,8 +918,7 @@ private:
 
   /// Depth samples [first, last] of column i that lie inside the plane's
   /// rectangle (a slab test), or first > last.
-  void ColumnRange(const glm::dvec3& base, int i, int nT, const ColumnBox& box, int& first, int& last,
-    float* phase = nullptr) const
+  void ColumnRange(const glm::dvec3& base, int i, int nT, const ColumnBox& box, int& first, int& last) const
   {
     const glm::dvec3 p = base + static_cast<double>(i) * view.colStep;
     double lo = view.tMin, hi = view.tMax;
@@ -957,46 +950,6 @@ private:
     // (1e-6 of a step: rounding of world coordinates far from the origin, 2e-9 at 1e7)
     first = std::max(0, static_cast<int>(std::ceil((lo - view.tMin) * box.perDt - 1e-6)));
     last = std::min(nT - 1, static_cast<int>(std::floor((hi - view.tMin) * box.perDt + 1e-6)));
-    if (phase && !opt.shadows)
-    {
-      const double d = (this->RegionEntry(p, lo) - view.tMin) * box.perDt - first; // (-1, 0], but for rounding
-      *phase = d > -1.0 && d < 0.0 ? static_cast<float>(d) : 0.0f;
-    }
-  }
-
-  /// Where the view ray from index point p (p + t depthStep) enters what
-  /// vtkFixedPointVolumeRayCastMapper clips its rays to, given its entry lo
-  /// into the volume: a cropped subvolume's box (flags 0x2000 only) and the
-  /// clipping planes.
-  double RegionEntry(const glm::dvec3& p, double lo) const
-  {
-    const Region& r = vol->region;
-    if (!r.active)
-    {
-      return lo;
-    }
-    const glm::dvec3 q0 = r.toSource * p + r.toSourceOffset, dq = r.toSource * view.depthStep;
-    for (int c = 0; c < r.clipCount; ++c)
-    {
-      const double a = glm::dot(glm::dvec3(r.clip[c]), q0) + r.clip[c].w, b = glm::dot(glm::dvec3(r.clip[c]), dq);
-      if (b > 0.0)
-      {
-        lo = std::max(lo, -a / b); // (entering the kept side)
-      }
-    }
-    if (r.cropping && r.flags == 0x2000)
-    {
-      const glm::dvec3 x0 = r.toPhysical * q0 + r.toPhysicalOffset, dx = r.toPhysical * dq;
-      for (int a = 0; a < 3; ++a)
-      {
-        if (std::abs(dx[a]) > 1e-300)
-        {
-          const double t0 = (r.planes[2 * a] - x0[a]) / dx[a], t1 = (r.planes[2 * a + 1] - x0[a]) / dx[a];
-          lo = std::max(lo, std::min(t0, t1));
-        }
-      }
-    }
-    return lo;
   }
 
   void RenderRow(int j, float* out, Scratch& s) const
@@ -1034,12 +987,11 @@ private:
     const glm::dvec3 base = view.origin + static_cast<double>(j) * view.rowStep;
     s.colFirst.resize(w);
     s.colLast.resize(w);
-    s.colPhase.assign(w, 0.0f);
     int iLo = w, iHi = -1;
     const ColumnBox box = this->BoxForColumns();
     for (int i = 0; i < w; ++i)
     {
-      this->ColumnRange(base, i, nT, box, s.colFirst[i], s.colLast[i], &s.colPhase[i]);
+      this->ColumnRange(base, i, nT, box, s.colFirst[i], s.colLast[i]);
       if (view.stopDepth)
       {
         // Samples at or behind an opaque surface are hidden.
