@@ -45,10 +45,11 @@ def render(tmp_path, name, *args, size=SMALL, timeout=300):
     assert result.returncode == 0, result.stderr
     assert "Traceback" not in result.stderr
     args = [str(a) for a in args]
-    if "--stream" in args and args[args.index("--stream") + 1] != "auto":
+    mode = args[args.index("--stream") + 1] if "--stream" in args else "auto"
+    if mode != "auto":
         # (the CLI says when the mapper streamed, and in how many slabs)
         match = WROTE.match(result.stdout.strip())
-        assert match and (match["slabs"] is not None) == (args[args.index("--stream") + 1] == "on"), result.stdout
+        assert match and (match["slabs"] is not None) == (mode == "on"), result.stdout
     return read_png(out)
 
 
