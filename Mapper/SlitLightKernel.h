@@ -1116,7 +1116,7 @@ private:
     if (!light.positional)
     {
       const double s = light.direction.x / light.direction.y;
-      rays.Parallel(s, view.tMin, view.tMax, uLo, uHi, view.du * opt.lightRaySpacing);
+      rays.Parallel(s, view.tMin, view.tMax, uLo, uHi, view.du * opt.lightRaySpacing, this->MiddleDepth());
       return;
     }
     const double uL = light.position.x, tL = light.position.y;
@@ -1141,7 +1141,7 @@ private:
     sLo = std::max(sLo, -maxSlope);
     sHi = std::min(sHi, maxSlope);
     rays.Diverging(tL, uL, sLo, std::max(sHi, sLo), aFar, view.du * opt.lightRaySpacing,
-      { view.tMin, uLo, 0.5 * (uLo + uHi) });
+      { this->MiddleDepth(), uLo, 0.5 * (uLo + uHi) });
   }
 
   /// Maximum, minimum or average density along each view ray, mapped
@@ -1163,6 +1163,12 @@ private:
   void ComponentsFrontToBack(const detail::Plane& plane, const CompositePlane& cp, Scratch& s) const;
   template <bool Shade, Sampling S>
   void ComponentsPlane(const detail::Plane& plane, const CompositePlane& cp, Scratch& s) const;
+
+  /// The lines light rays are anchored on (RayBundle::Parallel): the plane's
+  /// middle depth and middle column, the same for every plane and kept by a
+  /// mirror of the plane.
+  double MiddleDepth() const { return 0.5 * (view.tMin + view.tMax); }
+  double MiddleColumn() const { return 0.5 * (view.width - 1) * view.du; }
 
   /// A directional light travelling along the view (a headlight): each
   /// column's light ray is its view ray (to rounding: a headlight's
@@ -1250,7 +1256,7 @@ private:
         if (!pos)
         {
           rays.Parallel(light.direction.y / light.direction.x, iLo * du, iHi * du, tLo, tHi,
-            dt * opt.lightRaySpacing);
+            dt * opt.lightRaySpacing, this->MiddleColumn());
         }
         else
         {
@@ -1279,7 +1285,7 @@ private:
           sLo = std::max(sLo, -1.0);
           sHi = std::min(sHi, 1.0);
           rays.Diverging(uL, tL, sLo, std::max(sLo, sHi), aFar, dt * opt.lightRaySpacing,
-            { iLo * du, tLo, 0.5 * (tLo + tHi) });
+            { this->MiddleColumn(), tLo, 0.5 * (tLo + tHi) });
         }
         const int iFirst = pos ? (dir > 0 ? std::max(iLo, static_cast<int>(std::floor(uL / du)) + 1)
                                           : std::min(iHi, static_cast<int>(std::ceil(uL / du)) - 1))

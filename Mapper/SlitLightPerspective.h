@@ -197,6 +197,13 @@ inline Renderer::FanLight Renderer::FanLightSetUp(const Fan& fan, Scratch& s) co
   fl.spacing = std::max(f.slopeStep * f.tMax, 1e-12);
   fl.single = this->FanSinglePass(f);
   fl.nU = fl.single ? 0 : static_cast<int>(std::ceil((fl.uHi - fl.uLo) / fl.spacing)) + 1;
+  if (!fl.single)
+  {
+    // The grid centred on the row's span, so that a mirror of the row keeps it.
+    const double mid = 0.5 * (fl.uLo + fl.uHi), half = 0.5 * (fl.nU - 1) * fl.spacing;
+    fl.uLo = mid - half;
+    fl.uHi = mid + half;
+  }
   if (!opt.shadows)
   {
     return fl;
@@ -233,11 +240,12 @@ inline Renderer::FanLight Renderer::FanLightSetUp(const Fan& fan, Scratch& s) co
         hi = std::max(hi, (u - uL) / (t - tL));
       }
     }
-    s.rays.Diverging(tL, uL, lo, hi, f.tMax, fl.spacing, { f.tMin, fl.uLo, 0.5 * (fl.uLo + fl.uHi) });
+    s.rays.Diverging(tL, uL, lo, hi, f.tMax, fl.spacing, { 0.5 * (f.tMin + f.tMax), fl.uLo, 0.5 * (fl.uLo + fl.uHi) });
   }
   else
   {
-    s.rays.Parallel(f.light.direction.x / f.light.direction.y, f.tMin, f.tMax, fl.uLo, fl.uHi, fl.spacing);
+    s.rays.Parallel(f.light.direction.x / f.light.direction.y, f.tMin, f.tMax, fl.uLo, fl.uHi, fl.spacing,
+      0.5 * (f.tMin + f.tMax));
   }
   return fl;
 }

@@ -109,20 +109,24 @@ struct RayBundle
   }
 
   /// Parallel rays of slope db/da covering b in [bLo, bHi] on every line
-  /// a in [aLo, aHi], spacing apart, one through Anchor on the line aLo.
-  void Parallel(double s, double aLo, double aHi, double bLo, double bHi, double step)
+  /// a in [aLo, aHi], spacing apart, one through Anchor on the line aRef.
+  /// aRef is the plane's middle line, which a mirror of the plane along a
+  /// keeps: anchored on the sweep's first line, a light and its mirror image
+  /// (swept from the other end) had rays of different phases, and a
+  /// symmetric scene's shadows differed by up to 0.25 from their mirror.
+  void Parallel(double s, double aLo, double aHi, double bLo, double bHi, double step, double aRef)
   {
     diverging = false;
     slope = s;
     const double lo = bLo - std::max(s * aLo, s * aHi), hi = bHi - std::min(s * aLo, s * aHi);
     // (ray 0's start, before shifting by whole steps)
-    this->Cover(Anchor(bLo, 0.5 * (bLo + bHi), step) - s * aLo, lo, hi, step);
+    this->Cover(Anchor(bLo, 0.5 * (bLo + bHi), step) - s * aRef, lo, hi, step);
   }
 
-  /// A sweep's grid: its first line aLo, the first and the middle b (bLo, bMid).
+  /// A sweep's grid: its anchor line aRef (Parallel), the first and the middle b (bLo, bMid).
   struct Grid
   {
-    double aLo, bLo, bMid;
+    double aRef, bLo, bMid;
   };
 
   /// Rays from the slit (a0, b0) with slopes in [sLo, sHi], spaced so that
@@ -140,7 +144,7 @@ struct RayBundle
     bL = b0;
     const double h = step / std::max(std::abs(aFar - a0), step);
     const double toward = (g.bMid - b0) / (aFar - a0);
-    const double phase = Anchor(g.bLo, g.bMid, step) + (aFar - g.aLo) * toward;
+    const double phase = Anchor(g.bLo, g.bMid, step) + (aFar - g.aRef) * toward;
     const double mid = 0.5 * (sLo + sHi);
     const double anchor = (phase - b0) / (aFar - a0); // the slope of the ray through it
     // (no line beyond the slit, aFar = a0: about the middle)

@@ -84,14 +84,15 @@ def render(image, prop, shadows=True, setup=None):
 # The light crosses the voxels' combined opacity, interpolated, where one
 # component's light crosses the opacity of its interpolated scalar: where a
 # light ray grazes the edge of the step function they differ (`edge`: the
-# largest and the mean difference allowed, measured 0.014 / 1.5e-4 beside,
-# 0.055 / 8.9e-4 resliced).
+# largest and the mean difference allowed, measured 0.023 / 1.7e-4 beside
+# (0.014 / 1.5e-4 before the light rays were anchored on the plane's middle
+# line: where a ray grazes the edge moved), 0.055 / 8.9e-4 resliced).
 EXACT = (1e-4, 1e-5)
 CASES = {
     "unshaded": dict(shadows=False),
     "headlight shadows": dict(),
     "shaded, headlight shadows": dict(shade=True),
-    "shaded, light beside": dict(shade=True, setup=light_beside, edge=(0.02, 3e-4)),
+    "shaded, light beside": dict(shade=True, setup=light_beside, edge=(0.03, 3e-4)),
     "oblique, resliced": dict(shade=True, setup=oblique, edge=(0.07, 1.5e-3)),
     "oblique, resliced, shadows off": dict(shade=True, setup=oblique, shadows=False),
     "nearest": dict(nearest=True, setup=light_beside),

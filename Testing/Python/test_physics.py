@@ -192,6 +192,46 @@ def test_mirror_symmetric_scene_gives_a_mirror_symmetric_image():
     assert np.abs(img - img[:, ::-1]).max() > 1e-2
 
 
+def _two_balls_and_a_blocker(n=24):
+    """Mirror-symmetric in x: two balls side by side and one in front of them."""
+    z, y, x = np.mgrid[0:n, 0:n, 0:n].astype(np.float32)
+    c = (n - 1) / 2.0
+
+    def ball(cx, cy, r):
+        return np.clip(1.5 - np.sqrt((x - cx) ** 2 + (y - cy) ** 2 + (z - c) ** 2) / r, 0.0, 1.0)
+
+    return np.maximum.reduce([ball(c - 5, c - 3, 4.0), ball(c + 5, c - 3, 4.0), ball(c, c + 4, 5.0)])
+
+
+@pytest.mark.parametrize("perspective", [False, True], ids=["parallel", "perspective"])
+@pytest.mark.parametrize("light", [("directional", 30.0), ("directional", 45.1), ("directional", 60.0),
+                                   ("directional", 89.0), ("positional", (40.0, 0.0)),
+                                   ("positional", (30.0, -30.0)), ("positional", (60.0, 10.0))])
+def test_a_light_and_its_mirror_image_give_mirror_images(light, perspective):
+    # Past 45 degrees the light is swept across the columns, from one end of the plane or the
+    # other: its rays were anchored on the sweep's first column (and the perspective grid
+    # started at the row's first column), so a light and its mirror differed by up to 0.25
+    # (parallel) and 0.065 (perspective) on this scene.
+    a = _two_balls_and_a_blocker()
+    images = []
+    for side in (1.0, -1.0):
+        s = Scene(volume_from_array(a), step_property(threshold=0.3, opacity=0.5, shade=True), 32, 32)
+        s.mapper.SetDensityWindow(0.0, 1.0)
+        if perspective:
+            s.cam.ParallelProjectionOff()
+            s.cam.SetViewAngle(30.0)
+            s.cam.SetPosition(s.centre[0], s.centre[1] - 60.0, s.centre[2])
+            s.ren.ResetCameraClippingRange()
+        if light[0] == "directional":
+            t = np.radians(light[1])
+            directional(s.ren, (side * np.sin(t), np.cos(t), 0.0))
+        else:
+            positional(s.ren, (s.centre[0] + side * light[1][0], s.centre[1] + light[1][1], s.centre[2]))
+        images.append(s.render())
+    assert images[0][..., :3].max() > 0.3
+    np.testing.assert_allclose(images[0], images[1][:, ::-1], atol=1e-5)
+
+
 def test_image_is_linear_in_the_light_intensity():
     img_data = symmetric_volume()
     prop = step_property(threshold=0.3, opacity=0.3, unit=1.0, shade=True)

@@ -645,22 +645,43 @@ def test_opacity_unit_distance():
     check(simple(blobs(), prop(max_opacity=0.3, unit=4.0)))
 
 
-@pytest.mark.xfail(strict=True, raises=AssertionError, reason=(
-    "specular at SpecularPower 128 about half FP's (blue channel: ours adds 11 grey levels, FP 24; "
-    "brightness 0.886); diffuse alone matches (RMS 3.1)"))
-def test_light_components():
-    # TestFixedPointRayCastLightComponents: a headlight with a black ambient, grey diffuse and
-    # blue specular colour; SpecularPower 128
+def _light_components(scale, specular_colour):
+    """TestFixedPointRayCastLightComponents: a headlight with a black ambient, grey diffuse and
+    blue specular colour; SpecularPower 128. `scale` multiplies the volume's voxels per unit."""
     def lights(ren):
         l = vtkLight()
         l.SetAmbientColor(0.0, 0.0, 0.0)
         l.SetDiffuseColor(0.5, 0.5, 0.5)
-        l.SetSpecularColor(0.0, 0.0, 1.0)
+        l.SetSpecularColor(*specular_colour)
         l.SetLightTypeToHeadlight()
         ren.AddLight(l)
 
-    p = prop(shade=True, material=(0.2, 0.8, 1.0, 128.0))
-    check(simple(blobs(), p, lights=lights))
+    dims = tuple(int(round(d * scale)) for d in (48, 40, 36))
+    p = prop(shade=True, material=(0.2, 0.8, 1.0, 128.0), unit=float(scale))
+    return simple(blobs(dims=dims), p, lights=lights)
+
+
+def _specular_blue(scale):
+    """Mean blue each mapper's specular adds (blue specular light minus black)."""
+    on, off = _light_components(scale, (0.0, 0.0, 1.0)), _light_components(scale, (0.0, 0.0, 0.0))
+    return {k: on[k][..., 2].astype(float).mean() - off[k][..., 2].astype(float).mean() for k in on}
+
+
+def test_light_components():
+    # At SpecularPower 128 the highlight on these balls is narrower than a voxel. Resolved
+    # (the same scene with 3x the voxels a unit) our image passes FP's criterion.
+    check(_light_components(3, (0.0, 0.0, 1.0)))
+
+
+def test_a_highlight_narrower_than_a_voxel_converges_to_fps():
+    # On the original 48x40x36 voxels our specular was half FP's (3.2 vs 6.4 grey levels of blue;
+    # the GPU's 1.9): FP shades its voxels and interpolates the shaded values, which spreads a
+    # highlight narrower than a voxel over the voxel's neighbourhood; we (and the GPU)
+    # interpolate the gradient and shade the sample. Measured ours / FP: 0.50, 0.71 at 2x the
+    # voxels, 0.96 at 4x. So: between the GPU's and FP's unresolved, FP's within 10% resolved.
+    coarse, fine = _specular_blue(1), _specular_blue(4)
+    assert coarse["gpu"] <= coarse["ours"] <= coarse["fp"], coarse
+    assert abs(fine["ours"] / fine["fp"] - 1.0) <= 0.10, fine
 
 
 def test_light_kit_on_an_opaque_surface():
