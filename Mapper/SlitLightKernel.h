@@ -1047,21 +1047,78 @@ private:
   /// Follows every ray of the bundle across the line a of a sweep: each ray
   /// is absorbed by the voxel it crosses there (equation 2), over its own
   /// path length to the next line. alongDepth: the lines are depth rows.
-  /// Only the rays within the plane's samples (and a column and a step
-  /// beyond, where a corner of the volume may lie between samples) can meet
-  /// a voxel: the others are left alone. (A slit inside a long, thin volume
-  /// has thousands of rays, of which a few cross its columns at each line:
-  /// 2 x 2 x 4000 voxels took 12 s a frame.)
+  /// Every ray of the bundle where the line lies in the volume, on screen
+  /// or not (AbsorbLine clips the line to the volume's occupied span): the
+  /// rays were limited to the plane's samples, and a zoomed view lost the
+  /// shadows of what lay beside the screen.
   template <typename Look>
   void Absorb(RayBundle& rays, Look& look, const glm::dvec3& base, double a, double step,
     double next, bool alongDepth) const
   {
-    const double margin = view.du + view.dt;
     // The line's points in index coordinates: l0 + b perB (At); perA: along a.
     const glm::dvec3 perA = alongDepth ? view.depthStep : view.colStep / view.du;
     const glm::dvec3 perB = alongDepth ? view.colStep / view.du : view.depthStep;
     this->AbsorbLine(rays, look, base + a * perA, perB, glm::vec3((next - a) * perA), a, next - a,
-      static_cast<float>(step), rays.bandLo - margin, rays.bandHi + margin);
+      static_cast<float>(step), -VTK_SLIT_INF, VTK_SLIT_INF);
+  }
+
+  /// Where the volume's box lies along the plane's columns (u, the box's
+  /// corners projected onto the plane at base): columns the image may not have.
+  void ColumnSpan(const glm::dvec3& base, double& uLo, double& uHi) const
+  {
+    const glm::dvec3 c = view.colStep / view.du, d = view.depthStep;
+    const double cc = glm::dot(c, c), cd = glm::dot(c, d), dd = glm::dot(d, d);
+    const double det = cc * dd - cd * cd;
+    uLo = VTK_SLIT_INF;
+    uHi = -VTK_SLIT_INF;
+    if (!(std::abs(det) > 0.0))
+    {
+      return;
+    }
+    for (int k = 0; k < 8; ++k)
+    {
+      glm::dvec3 q;
+      for (int a = 0; a < 3; ++a)
+      {
+        const double h = detail::LoneHalf(vol->dims[a]);
+        q[a] = (k >> a) & 1 ? vol->dims[a] - 1 + h : -h;
+      }
+      const glm::dvec3 r = q - base;
+      const double u = (dd * glm::dot(c, r) - cd * glm::dot(d, r)) / det;
+      uLo = std::min(uLo, u);
+      uHi = std::max(uHi, u);
+    }
+  }
+
+  /// A sweep across the columns, before its first image column aEnd: the
+  /// light crosses the volume beside the screen from aStart (the volume's
+  /// side, or the slit: fromSlit), absorbed line by line about a voxel apart
+  /// (a whole number of columns), nothing written. Returns whether any
+  /// line was crossed (then the slit's partial step is taken here).
+  template <typename Look>
+  bool AbsorbBeside(RayBundle& rays, Look& look, const glm::dvec3& base, double aStart, double aEnd, int dir,
+    bool fromSlit) const
+  {
+    const double span = dir * (aEnd - aStart);
+    if (!(span > 0.0))
+    {
+      return false;
+    }
+    const double columnsPerVoxel = 1.0 / std::max(glm::length(view.colStep), 1e-300);
+    const double h = view.du * std::max(1.0, std::floor(std::min(columnsPerVoxel, 1e6)));
+    // Lines aEnd - dir q h: from the first beyond the slit (or at or beyond the volume's side).
+    int q = static_cast<int>(std::min(std::ceil(span / h), 1e7));
+    if (fromSlit)
+    {
+      q = std::max(q - 1, 0);
+      this->AbsorbFromSlit(rays, look, base, aStart, aEnd - dir * q * h, h, dir, false);
+    }
+    for (; q >= 1; --q)
+    {
+      const double a = aEnd - dir * q * h;
+      this->Absorb(rays, look, base, a, h, a + dir * h, false);
+    }
+    return true;
   }
 
   /// Before the first line aFirst of a sweep from the slit aL, the rays
@@ -1108,11 +1165,9 @@ private:
   /// The rays for a sweep along depth in direction dir (+1: away from the
   /// viewer) over columns [iLo, iHi]; for a slit, the slopes are limited to
   /// `maxSlope` (1: the 45-degree wedge; infinite: everything ahead).
-  void DepthRays(RayBundle& rays, int dir, int iLo, int iHi, double maxSlope) const
+  void DepthRays(RayBundle& rays, const glm::dvec3& base, int dir, int iLo, int iHi, double maxSlope) const
   {
     const double uLo = iLo * view.du, uHi = iHi * view.du;
-    rays.bandLo = uLo;
-    rays.bandHi = uHi;
     if (!light.positional)
     {
       const double s = light.direction.x / light.direction.y;
@@ -1141,7 +1196,7 @@ private:
     sLo = std::max(sLo, -maxSlope);
     sHi = std::min(sHi, maxSlope);
     rays.Diverging(tL, uL, sLo, std::max(sHi, sLo), aFar, view.du * opt.lightRaySpacing,
-      { this->MiddleDepth(), uLo, 0.5 * (uLo + uHi) });
+      { this->MiddleDepth(), uLo, this->MiddleColumn(base) });
   }
 
   /// Maximum, minimum or average density along each view ray, mapped
@@ -1164,11 +1219,17 @@ private:
   template <bool Shade, Sampling S>
   void ComponentsPlane(const detail::Plane& plane, const CompositePlane& cp, Scratch& s) const;
 
-  /// The lines light rays are anchored on (RayBundle::Parallel): the plane's
-  /// middle depth and middle column, the same for every plane and kept by a
-  /// mirror of the plane.
+  /// The lines light rays are anchored on (RayBundle::Parallel): the
+  /// volume's middle depth and middle column in the plane, kept by a mirror
+  /// of the plane and fixed to the volume, so that panning or zooming the
+  /// view by whole columns moves no light ray across the volume.
   double MiddleDepth() const { return 0.5 * (view.tMin + view.tMax); }
-  double MiddleColumn() const { return 0.5 * (view.width - 1) * view.du; }
+  double MiddleColumn(const glm::dvec3& base) const
+  {
+    double lo, hi;
+    this->ColumnSpan(base, lo, hi);
+    return lo <= hi ? 0.5 * (lo + hi) : 0.5 * (view.width - 1) * view.du;
+  }
 
   /// A directional light travelling along the view (a headlight): each
   /// column's light ray is its view ray (to rounding: a headlight's
@@ -1216,7 +1277,7 @@ private:
       // Along depth: the lines are the depth rows k.
       if (pos || dir * light.direction.y >= std::abs(light.direction.x))
       {
-        this->DepthRays(rays, dir, iLo, iHi, pos ? 1.0 : VTK_SLIT_INF);
+        this->DepthRays(rays, base, dir, iLo, iHi, pos ? 1.0 : VTK_SLIT_INF);
         int kFirst = dir > 0 ? 0 : nT - 1;
         if (pos)
         {
@@ -1251,21 +1312,25 @@ private:
       if (pos || dir * light.direction.x > std::abs(light.direction.y))
       {
         const double tLo = view.tMin, tHi = view.tMin + (nT - 1) * dt;
-        rays.bandLo = tLo;
-        rays.bandHi = tHi;
+        // The volume's columns, the screen's or not (ColumnSpan): the rays
+        // are laid out on them, and the light crosses them before the screen.
+        double uVolLo, uVolHi;
+        this->ColumnSpan(base, uVolLo, uVolHi);
+        const double aRef = uVolLo <= uVolHi ? 0.5 * (uVolLo + uVolHi) : 0.5 * (w - 1) * du;
         if (!pos)
         {
           rays.Parallel(light.direction.y / light.direction.x, iLo * du, iHi * du, tLo, tHi,
-            dt * opt.lightRaySpacing, this->MiddleColumn());
+            dt * opt.lightRaySpacing, aRef);
         }
         else
         {
           const double aNear = dir > 0 ? std::max(iLo * du, uL) : std::min(iHi * du, uL);
-          const double aFar = dir > 0 ? iHi * du : iLo * du;
-          if (dir * (aFar - uL) <= 0.0)
+          if (dir * ((dir > 0 ? iHi : iLo) * du - uL) <= 0.0)
           {
             continue; // no column lies on this side of the slit
           }
+          // (spaced on the volume's far side, not the screen's)
+          const double aFar = dir > 0 ? std::max(iHi * du, uVolHi) : std::min(iLo * du, uVolLo);
           double sLo = 1.0, sHi = -1.0;
           for (double a : { aNear, aFar })
           {
@@ -1285,12 +1350,19 @@ private:
           sLo = std::max(sLo, -1.0);
           sHi = std::min(sHi, 1.0);
           rays.Diverging(uL, tL, sLo, std::max(sLo, sHi), aFar, dt * opt.lightRaySpacing,
-            { this->MiddleColumn(), tLo, 0.5 * (tLo + tHi) });
+            { aRef, tLo, 0.5 * (tLo + tHi) });
         }
-        const int iFirst = pos ? (dir > 0 ? std::max(iLo, static_cast<int>(std::floor(uL / du)) + 1)
-                                          : std::min(iHi, static_cast<int>(std::ceil(uL / du)) - 1))
+        const int beyondSlit = dir > 0 ? static_cast<int>(std::floor(uL / du)) + 1
+                                       : static_cast<int>(std::ceil(uL / du)) - 1;
+        const int iFirst = pos ? (dir > 0 ? std::max(iLo, beyondSlit) : std::min(iHi, beyondSlit))
                                : (dir > 0 ? iLo : iHi);
-        if (pos)
+        // The volume beside the screen, between the light and the first column.
+        const double volumeSide = dir > 0 ? uVolLo : uVolHi;
+        const bool slitBeside = pos && iFirst != beyondSlit;
+        const bool beside = (!pos || slitBeside) &&
+          this->AbsorbBeside(rays, look, base, pos ? std::max(dir * uL, dir * volumeSide) * dir : volumeSide,
+            iFirst * du, dir, slitBeside && dir * uL >= dir * volumeSide);
+        if (pos && !beside)
         {
           this->AbsorbFromSlit(rays, look, base, uL, iFirst * du, du, dir, false);
         }

@@ -199,10 +199,15 @@ inline Renderer::FanLight Renderer::FanLightSetUp(const Fan& fan, Scratch& s) co
   fl.nU = fl.single ? 0 : static_cast<int>(std::ceil((fl.uHi - fl.uLo) / fl.spacing)) + 1;
   if (!fl.single)
   {
-    // The grid centred on the row's span, so that a mirror of the row keeps it.
-    const double mid = 0.5 * (fl.uLo + fl.uHi), half = 0.5 * (fl.nU - 1) * fl.spacing;
-    fl.uLo = mid - half;
-    fl.uHi = mid + half;
+    // The grid on whole multiples of its spacing from the centre ray, so
+    // that a mirror of the row about it, or a narrower view, keeps it.
+    const double first = std::floor(fl.uLo / fl.spacing), last = std::ceil(fl.uHi / fl.spacing);
+    if (last - first < 1e8)
+    {
+      fl.uLo = first * fl.spacing;
+      fl.uHi = last * fl.spacing;
+      fl.nU = static_cast<int>(last - first) + 1;
+    }
   }
   if (!opt.shadows)
   {

@@ -27,7 +27,6 @@ struct RayBundle
   double slope = 0.0;
   double first = 0.0, spacing = 1.0;
   int count = 0;
-  double bandLo = 0.0, bandHi = 0.0; // the b the plane's samples span (set by the sweep)
   std::vector<float> T;           // ABSORP_PATH1[r]
   std::vector<float> pathPerStep; // sqrt(1 + slope^2): ray r's path per unit step along a
   // Ray r is in empty space on the lines between the current one and

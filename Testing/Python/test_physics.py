@@ -232,6 +232,66 @@ def test_a_light_and_its_mirror_image_give_mirror_images(light, perspective):
     np.testing.assert_allclose(images[0], images[1][:, ::-1], atol=1e-5)
 
 
+def _blocker_and_target():
+    """A box (x 4..10) that shadows another (x 30..40) from a light on the left, and a slab in front."""
+    a = np.zeros((8, 24, 48), np.float32)
+    a[:, 6:18, 4:10] = 1.0
+    a[:, 6:18, 30:40] = 1.0
+    a[:, 2:5, 14:26] = 0.7
+    return a
+
+
+ZOOM_LIGHTS = {
+    "directional across": lambda s: directional(s.ren, (1.0, 0.05, 0.0)),
+    "directional 30 degrees": lambda s: directional(s.ren, (0.5, 0.866, 0.0)),
+    "directional from the right": lambda s: directional(s.ren, (-1.0, 0.3, 0.0)),
+    "positional left": lambda s: positional(s.ren, (-30.0, 12.0, 3.5)),
+    "positional front left": lambda s: positional(s.ren, (-20.0, -30.0, 3.5)),
+    "positional inside": lambda s: positional(s.ren, (12.0, 12.0, 3.5)),
+}
+
+
+@pytest.mark.parametrize("shade", [False, True], ids=["unshaded", "shaded"])
+@pytest.mark.parametrize("light", list(ZOOM_LIGHTS))
+def test_a_zoomed_view_is_the_crop_of_the_whole_view(light, shade):
+    # The light crosses the volume beside the screen too. The light rays were limited to the
+    # image's columns: zoomed onto the right box, the left box's shadow vanished (the right box
+    # lit at 0.108 where the whole view has it black under the positional light on the left), and
+    # the rays were anchored on the screen, so zooming moved them (up to 0.3 under a light across).
+    def render(centre_x, width):
+        s = Scene(volume_from_array(_blocker_and_target()),
+                  step_property(threshold=0.5, opacity=0.6, shade=shade), width, 8, centre=(centre_x, 11.5, 3.5))
+        s.mapper.SetDensityWindow(0.0, 1.0)
+        ZOOM_LIGHTS[light](s)
+        return s.render()
+
+    whole = render(24.0, 64)  # pixel i at x = i - 7.5
+    zoomed = render(36.0, 16)  # pixel i at x = i + 28.5: the whole view's pixel i + 36
+    assert zoomed[..., 3].max() > 0.5
+    np.testing.assert_allclose(zoomed, whole[:, 36:52], atol=2e-4)
+
+
+@pytest.mark.parametrize("light", ["directional across", "positional left"])
+def test_a_zoomed_perspective_view_is_the_crop_of_the_whole_view(light):
+    # The same in perspective: the middle quarter of a 64-pixel-wide view is the 16-pixel view
+    # of the same vertical angle (the left box off its screen); the swept light's grid lies on
+    # whole multiples of its spacing from the centre ray.
+    def render(width):
+        s = Scene(volume_from_array(_blocker_and_target()), step_property(threshold=0.5, opacity=0.6, shade=True),
+                  width, 8, centre=(35.0, 11.5, 3.5))
+        s.mapper.SetDensityWindow(0.0, 1.0)
+        s.cam.ParallelProjectionOff()
+        s.cam.SetViewAngle(6.0)
+        s.cam.SetPosition(35.0, 11.5 - 150.0, 3.5)
+        s.ren.ResetCameraClippingRange()
+        ZOOM_LIGHTS[light](s)
+        return s.render()
+
+    whole, zoomed = render(64), render(16)
+    assert zoomed[..., 3].max() > 0.5
+    np.testing.assert_allclose(zoomed, whole[:, 24:40], atol=2e-3)
+
+
 def test_image_is_linear_in_the_light_intensity():
     img_data = symmetric_volume()
     prop = step_property(threshold=0.3, opacity=0.3, unit=1.0, shade=True)
