@@ -217,7 +217,8 @@ void Renderer::FanComposite(
       const float scale = viewAlpha[idx] > 0.0f ? alpha / viewAlpha[idx] : L;
       const double tk = fan.f.tMin + k * view.dt;
       const float along = static_cast<float>(detail::AlongView(fan.f.light, col.slope * tk, tk)); // (LitAcross)
-      const float incident = opt.shadows ? s.fanLight[n] * (1.0f - 0.5f * along * alpha) / litWeight[idx] : 1.0f;
+      const float incident =
+        opt.shadows ? s.fanLight[n] * static_cast<float>(detail::SelfShadowing(along * alpha)) / litWeight[idx] : 1.0f;
       const float t = static_cast<float>(tk * col.L);
       em.Defer(batch, rays, i - fan.iLo, idx, incident, look, look.Locate(p.x, p.y), 0.0f, t, scale);
     }
