@@ -1047,10 +1047,10 @@ private:
   /// Follows every ray of the bundle across the line a of a sweep: each ray
   /// is absorbed by the voxel it crosses there (equation 2), over its own
   /// path length to the next line. alongDepth: the lines are depth rows.
-  /// Every ray of the bundle where the line lies in the volume, on screen
-  /// or not (AbsorbLine clips the line to the volume's occupied span): the
-  /// rays were limited to the plane's samples, and a zoomed view lost the
-  /// shadows of what lay beside the screen.
+  /// The rays that can still reach the plane's samples (rays.reachLo,
+  /// reachHi), on screen or not (AbsorbLine clips the line to the volume's
+  /// occupied span): limited to the samples' columns, a zoomed view lost
+  /// the shadows of what lay beside the screen.
   template <typename Look>
   void Absorb(RayBundle& rays, Look& look, const glm::dvec3& base, double a, double step,
     double next, bool alongDepth) const
@@ -1059,7 +1059,7 @@ private:
     const glm::dvec3 perA = alongDepth ? view.depthStep : view.colStep / view.du;
     const glm::dvec3 perB = alongDepth ? view.colStep / view.du : view.depthStep;
     this->AbsorbLine(rays, look, base + a * perA, perB, glm::vec3((next - a) * perA), a, next - a,
-      static_cast<float>(step), -VTK_SLIT_INF, VTK_SLIT_INF);
+      static_cast<float>(step), rays.reachLo, rays.reachHi);
   }
 
   /// Where the volume's box lies along the plane's columns (u, the box's
@@ -1092,31 +1092,51 @@ private:
 
   /// A sweep across the columns, before its first image column aEnd: the
   /// light crosses the volume beside the screen from aStart (the volume's
-  /// side, or the slit: fromSlit), absorbed line by line about a voxel apart
-  /// (a whole number of columns), nothing written. Returns whether any
-  /// line was crossed (then the slit's partial step is taken here).
+  /// side, or the slit: fromSlit), absorbed line by line, nothing written:
+  /// on the columns the screen would have for the last ~3 voxels (so that
+  /// a zoomed view is the crop of the whole view where the light enters
+  /// it), farther out about a voxel apart (a whole number of columns).
+  /// Returns whether any line was crossed (then the slit's partial step is
+  /// taken here).
   template <typename Look>
   bool AbsorbBeside(RayBundle& rays, Look& look, const glm::dvec3& base, double aStart, double aEnd, int dir,
     bool fromSlit) const
   {
-    const double span = dir * (aEnd - aStart);
+    const double span = dir * (aEnd - aStart), du = view.du;
     if (!(span > 0.0))
     {
       return false;
     }
-    const double columnsPerVoxel = 1.0 / std::max(glm::length(view.colStep), 1e-300);
-    const double h = view.du * std::max(1.0, std::floor(std::min(columnsPerVoxel, 1e6)));
-    // Lines aEnd - dir q h: from the first beyond the slit (or at or beyond the volume's side).
-    int q = static_cast<int>(std::min(std::ceil(span / h), 1e7));
+    const double columnsPerVoxel = std::min(1.0 / std::max(glm::length(view.colStep), 1e-300), 1e6);
+    const double h = du * std::max(1.0, std::floor(columnsPerVoxel));
+    // Fine lines aEnd - dir q du (q = 1..fine), then coarse ones fineEnd - dir q h.
+    const int fine = static_cast<int>(std::min(std::ceil(span / du), std::ceil(3.0 * columnsPerVoxel)));
+    const double fineEnd = aEnd - dir * fine * du, rest = span - fine * du;
+    int coarse = rest > 0.0 ? static_cast<int>(std::min(std::ceil(rest / h), 1e7)) : 0;
+    int fineFirst = fine;
     if (fromSlit)
     {
-      q = std::max(q - 1, 0);
-      this->AbsorbFromSlit(rays, look, base, aStart, aEnd - dir * q * h, h, dir, false);
+      // The first line beyond the slit, and the partial step to it.
+      if (coarse > 0)
+      {
+        --coarse;
+        this->AbsorbFromSlit(rays, look, base, aStart, fineEnd - dir * coarse * h, h, dir, false);
+      }
+      else
+      {
+        fineFirst = static_cast<int>(std::ceil(span / du)) - 1;
+        this->AbsorbFromSlit(rays, look, base, aStart, aEnd - dir * fineFirst * du, du, dir, false);
+      }
     }
-    for (; q >= 1; --q)
+    for (int q = coarse; q >= 1; --q)
     {
-      const double a = aEnd - dir * q * h;
+      const double a = fineEnd - dir * q * h;
       this->Absorb(rays, look, base, a, h, a + dir * h, false);
+    }
+    for (int q = fineFirst; q >= 1; --q)
+    {
+      const double a = aEnd - dir * q * du;
+      this->Absorb(rays, look, base, a, du, a + dir * du, false);
     }
     return true;
   }
@@ -1168,13 +1188,21 @@ private:
   void DepthRays(RayBundle& rays, const glm::dvec3& base, int dir, int iLo, int iHi, double maxSlope) const
   {
     const double uLo = iLo * view.du, uHi = iHi * view.du;
+    // Rays reach the samples' columns (and a column and a step beyond, where
+    // a corner of the volume may lie between samples) from the side they
+    // move away from: the slit's, or a directional light's upwind side.
+    const double margin = view.du + view.dt;
+    const double move = light.positional ? 0.0 : dir * light.direction.x / light.direction.y;
+    const double uL = light.position.x;
+    rays.reachLo = (light.positional ? uL < uLo : move > 0.0) ? -VTK_SLIT_INF : uLo - margin;
+    rays.reachHi = (light.positional ? uL > uHi : move < 0.0) ? VTK_SLIT_INF : uHi + margin;
     if (!light.positional)
     {
       const double s = light.direction.x / light.direction.y;
       rays.Parallel(s, view.tMin, view.tMax, uLo, uHi, view.du * opt.lightRaySpacing, this->MiddleDepth());
       return;
     }
-    const double uL = light.position.x, tL = light.position.y;
+    const double tL = light.position.y;
     const double aNear = dir > 0 ? std::max(view.tMin, tL) : std::min(view.tMax, tL);
     const double aFar = dir > 0 ? view.tMax : view.tMin;
     double sLo = VTK_SLIT_INF, sHi = -VTK_SLIT_INF;
@@ -1317,6 +1345,8 @@ private:
         double uVolLo, uVolHi;
         this->ColumnSpan(base, uVolLo, uVolHi);
         const double aRef = uVolLo <= uVolHi ? 0.5 * (uVolLo + uVolHi) : 0.5 * (w - 1) * du;
+        rays.reachLo = -VTK_SLIT_INF; // (the lines span the volume's whole depth)
+        rays.reachHi = VTK_SLIT_INF;
         if (!pos)
         {
           rays.Parallel(light.direction.y / light.direction.x, iLo * du, iHi * du, tLo, tHi,

@@ -32,6 +32,11 @@ struct RayBundle
   // Ray r is in empty space on the lines between the current one and
   // emptyUntil[r] (NaN: not known to be), so a sweep leaves it alone there.
   std::vector<double> emptyUntil;
+  // The b between which a ray can still reach the plane's samples on a
+  // later line of the sweep (a sweep absorbs only those: a slit inside a
+  // long, thin volume, or a zoomed view, has rays that never will).
+  double reachLo = -std::numeric_limits<double>::infinity();
+  double reachHi = std::numeric_limits<double>::infinity();
 
   double Slope(int r) const { return diverging ? first + r * spacing : slope; }
   float PathPerStep(int r) const { return pathPerStep[r]; }

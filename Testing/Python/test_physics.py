@@ -271,6 +271,26 @@ def test_a_zoomed_view_is_the_crop_of_the_whole_view(light, shade):
     np.testing.assert_allclose(zoomed, whole[:, 36:52], atol=2e-4)
 
 
+@pytest.mark.parametrize("light", ["directional across", "positional left", "positional inside"])
+def test_a_zoomed_view_with_pixels_smaller_than_a_voxel_is_the_crop(light):
+    # Pixels of a quarter voxel: the sweep crosses the last voxels beside the screen on the
+    # columns the whole view has (about a voxel apart farther out). With lines a voxel apart
+    # right up to the screen the light entering a lit face just inside the screen's edge
+    # differed from the whole view's by up to 0.15 (across), 0.17 (inside).
+    def render(x0, width):
+        s = Scene(volume_from_array(_blocker_and_target()), step_property(threshold=0.5, opacity=0.6, shade=True),
+                  width, 8, centre=(x0 + width * 0.125, 11.5, 3.5))
+        s.mapper.SetDensityWindow(0.0, 1.0)
+        s.cam.SetParallelScale(8 * 0.25 / 2.0)
+        ZOOM_LIGHTS[light](s)
+        return s.render()
+
+    whole = render(-8.0, 256)
+    for offset in (68, 153):  # the screen's left edge at x = 9 (between the boxes), 30.25 (inside the lit one)
+        zoomed = render(-8.0 + 0.25 * offset, 48)
+        np.testing.assert_allclose(zoomed, whole[:, offset:offset + 48], atol=5e-3, err_msg=str(offset))
+
+
 @pytest.mark.parametrize("light", ["directional across", "positional left"])
 def test_a_zoomed_perspective_view_is_the_crop_of_the_whole_view(light):
     # The same in perspective: the middle quarter of a 64-pixel-wide view is the 16-pixel view
