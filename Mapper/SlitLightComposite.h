@@ -532,6 +532,13 @@ struct SliceLookup
     {
       return v;
     }
+    if (i >= GradientReach && i < nx - GradientReach && j >= GradientReach && j < ny - GradientReach &&
+      k >= GradientReach && k < nz - GradientReach)
+    {
+      float g[3];
+      InteriorFlatDirection(p + o, r, z, g);
+      return vec4a(g[0], g[1], g[2], 0.0f);
+    }
     const Neighbours nb = NeighbourSlices(vol->density, z, k, nz);
     return this->Border(vol->density + k * z, nb, i, j);
   }

@@ -118,6 +118,34 @@ inline void FlatVoxelDirection(const Neighbours& nb, std::ptrdiff_t nx, std::ptr
   g[0] = g[1] = g[2] = 0.0f;
 }
 
+/// FlatVoxelDirection for a voxel GradientReach or more from every face
+/// (no clipping: the same floats), inline: the kernel's samples inside a
+/// flat region ask for it at every corner (semi-transparent shells of
+/// constant density rendered 4x slower through the general one).
+inline void InteriorFlatDirection(const float* voxel, std::ptrdiff_t nx, std::ptrdiff_t slice, float g[3])
+{
+  const std::ptrdiff_t step[3] = { 1, nx, slice };
+  for (std::ptrdiff_t dist = 2; dist <= GradientReach; ++dist)
+  {
+    float len2 = 0.0f;
+    for (int a = 0; a < 3; ++a)
+    {
+      g[a] = (voxel[dist * step[a]] - voxel[-dist * step[a]]) / static_cast<float>(2 * dist);
+      len2 += g[a] * g[a];
+    }
+    if (len2 > FlatSquared)
+    {
+      const float scale = 1e-6f / std::sqrt(len2);
+      for (int a = 0; a < 3; ++a)
+      {
+        g[a] *= scale;
+      }
+      return;
+    }
+  }
+  g[0] = g[1] = g[2] = 0.0f;
+}
+
 /// Voxel (i, j, nb.k)'s central differences of the normalized density in
 /// index units: one-sided at the borders, zero along an axis of one voxel,
 /// FlatVoxelDirection where they vanish. The kernel computes them on the

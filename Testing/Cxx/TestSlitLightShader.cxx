@@ -3,7 +3,9 @@
 // (Shader::Phong), which the images' references were made with: random
 // gradients, zero and tiny ones, normals facing the viewer or away, the
 // directional and the positional light (the slit on a sample too), diffuse
-// only and Phong, with the power table and with std::pow.
+// only and Phong, with the power table and with std::pow. And a flat
+// voxel's direction inline (InteriorFlatDirection, the kernel's interior
+// samples) is FlatVoxelDirection's to the bit.
 //
 // Usage: TestSlitLightShader (exit status 0: all equal)
 #include "SlitLightKernel.h"
@@ -78,6 +80,45 @@ int Compare(const char* name, bool table, std::mt19937& rng)
   std::printf("%s%s: %d of %d samples differ\n", name, table ? ", power table" : ", std::pow", bad, n);
   return bad;
 }
+
+/// Voxels of a 12^3 volume of plateaus (flat for 1, 2 or 3 voxels around, or
+/// everywhere): every voxel GradientReach from the faces.
+int CompareFlatDirections(std::mt19937& rng)
+{
+  const int n = 12;
+  const std::ptrdiff_t slice = n * n;
+  std::vector<float> d(static_cast<size_t>(n) * slice);
+  std::uniform_int_distribution<int> level(0, 3);
+  for (size_t v = 0; v < d.size(); ++v)
+  {
+    const int i = static_cast<int>(v % n), j = static_cast<int>(v / n % n), k = static_cast<int>(v / slice);
+    // (steps and plateaus; slices 0-6 flat: their interior voxels have no direction)
+    d[v] = k < 7 || (i + j / 2 + k / 3) % 5 < 3 ? 0.25f : 0.25f + 0.1f * level(rng);
+  }
+  int bad = 0, flat = 0;
+  for (int k = slitlight::GradientReach; k < n - slitlight::GradientReach; ++k)
+  {
+    for (int j = slitlight::GradientReach; j < n - slitlight::GradientReach; ++j)
+    {
+      for (int i = slitlight::GradientReach; i < n - slitlight::GradientReach; ++i)
+      {
+        const slitlight::Neighbours nb = slitlight::NeighbourSlices(d.data(), slice, k, n);
+        float a[3], b[3];
+        slitlight::FlatVoxelDirection(nb, n, n, i, j, a);
+        slitlight::InteriorFlatDirection(d.data() + k * slice + j * n + i, n, slice, b);
+        flat += a[0] != 0.0f || a[1] != 0.0f || a[2] != 0.0f;
+        for (int c = 0; c < 3; ++c)
+        {
+          bad += !SameBits(a[c], b[c]);
+        }
+      }
+    }
+  }
+  const int voxels = (n - 6) * (n - 6) * (n - 6);
+  std::printf("flat voxel directions: %d different of %d components (%d of %d voxels with a direction)\n", bad,
+    3 * voxels, flat, voxels);
+  return bad > 0 || flat == 0 || flat == voxels;
+}
 }
 
 int main()
@@ -91,6 +132,7 @@ int main()
     bad += Compare<Shading::Diffuse, false>("diffuse, directional", table, rng);
     bad += Compare<Shading::Diffuse, true>("diffuse, positional", table, rng);
   }
+  bad += CompareFlatDirections(rng);
   std::printf("SLITLIGHT_SSE2 %d: %s\n", SLITLIGHT_SSE2, bad ? "FAILED" : "all the same bits");
   return bad ? 1 : 0;
 }
