@@ -80,6 +80,22 @@ constexpr float FlatSquared = 2.5e-11f;
 /// differences 3 voxels apart): what a slab streamed must hold around its rows.
 constexpr int GradientReach = 3;
 
+/// Differences g (squared length len2) taken as a flat voxel's direction:
+/// at length 1e-6 when they are no longer flat (true), else left.
+inline bool AsFlatDirection(float g[3], float len2)
+{
+  if (!(len2 > FlatSquared))
+  {
+    return false;
+  }
+  const float scale = 1e-6f / std::sqrt(len2);
+  for (int a = 0; a < 3; ++a)
+  {
+    g[a] *= scale;
+  }
+  return true;
+}
+
 /// vtkFixedPointVolumeRayCastMapper's rule for a voxel whose central
 /// differences vanish (a flat interior next to an edge): its normal is
 /// taken from differences 2, then 3 voxels apart; its gradient magnitude
@@ -105,13 +121,8 @@ inline void FlatVoxelDirection(const Neighbours& nb, std::ptrdiff_t nx, std::ptr
       g[a] = hi > lo ? (voxel[hi * step[a]] - voxel[lo * step[a]]) / static_cast<float>(hi - lo) : 0.0f;
       len2 += g[a] * g[a];
     }
-    if (len2 > FlatSquared)
+    if (AsFlatDirection(g, len2))
     {
-      const float scale = 1e-6f / std::sqrt(len2);
-      for (int a = 0; a < 3; ++a)
-      {
-        g[a] *= scale;
-      }
       return;
     }
   }
@@ -133,13 +144,8 @@ inline void InteriorFlatDirection(const float* voxel, std::ptrdiff_t nx, std::pt
       g[a] = (voxel[dist * step[a]] - voxel[-dist * step[a]]) / static_cast<float>(2 * dist);
       len2 += g[a] * g[a];
     }
-    if (len2 > FlatSquared)
+    if (AsFlatDirection(g, len2))
     {
-      const float scale = 1e-6f / std::sqrt(len2);
-      for (int a = 0; a < 3; ++a)
-      {
-        g[a] *= scale;
-      }
       return;
     }
   }
