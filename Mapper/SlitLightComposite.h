@@ -977,7 +977,9 @@ void Renderer::Composite(const detail::Plane& plane, const CompositePlane& cp, S
     // The paper's line-by-line pass: every view ray advances one sample,
     // then every light ray is absorbed by the line it crosses (equation 2).
     RayBundle& bundle = s.rays;
-    this->DepthRays(bundle, cp.base, +1, cp.iLo, cp.iHi, VTK_SLIT_INF);
+    double uVolLo, uVolHi;
+    this->ColumnSpan(cp.base, uVolLo, uVolHi);
+    this->DepthRays(bundle, this->MiddleColumn(uVolLo, uVolHi), +1, cp.iLo, cp.iHi, VTK_SLIT_INF);
     const float tMin = static_cast<float>(view.tMin);
     const glm::vec3 colPerU(view.colStep / view.du);
     for (int k = 0; k < cp.nT; ++k)

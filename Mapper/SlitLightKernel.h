@@ -1184,8 +1184,9 @@ private:
 
   /// The rays for a sweep along depth in direction dir (+1: away from the
   /// viewer) over columns [iLo, iHi]; for a slit, the slopes are limited to
-  /// `maxSlope` (1: the 45-degree wedge; infinite: everything ahead).
-  void DepthRays(RayBundle& rays, const glm::dvec3& base, int dir, int iLo, int iHi, double maxSlope) const
+  /// `maxSlope` (1: the 45-degree wedge; infinite: everything ahead);
+  /// uMid: the volume's middle column (MiddleColumn).
+  void DepthRays(RayBundle& rays, double uMid, int dir, int iLo, int iHi, double maxSlope) const
   {
     const double uLo = iLo * view.du, uHi = iHi * view.du;
     // Rays reach the samples' columns (and a column and a step beyond, where
@@ -1224,7 +1225,7 @@ private:
     sLo = std::max(sLo, -maxSlope);
     sHi = std::min(sHi, maxSlope);
     rays.Diverging(tL, uL, sLo, std::max(sHi, sLo), aFar, view.du * opt.lightRaySpacing,
-      { this->MiddleDepth(), uLo, this->MiddleColumn(base) });
+      { this->MiddleDepth(), uLo, uMid });
   }
 
   /// Maximum, minimum or average density along each view ray, mapped
@@ -1252,11 +1253,11 @@ private:
   /// of the plane and fixed to the volume, so that panning or zooming the
   /// view by whole columns moves no light ray across the volume.
   double MiddleDepth() const { return 0.5 * (view.tMin + view.tMax); }
-  double MiddleColumn(const glm::dvec3& base) const
+  /// The middle of the volume's columns [uVolLo, uVolHi] (ColumnSpan; the
+  /// screen's where the span is degenerate).
+  double MiddleColumn(double uVolLo, double uVolHi) const
   {
-    double lo, hi;
-    this->ColumnSpan(base, lo, hi);
-    return lo <= hi ? 0.5 * (lo + hi) : 0.5 * (view.width - 1) * view.du;
+    return uVolLo <= uVolHi ? 0.5 * (uVolLo + uVolHi) : 0.5 * (view.width - 1) * view.du;
   }
 
   /// A directional light travelling along the view (a headlight): each
@@ -1299,13 +1300,18 @@ private:
         (k >= s.colFirst[i] && k <= s.colLast[i] && s.index[static_cast<size_t>(k) * w + i] >= 0);
     };
     RayBundle& rays = s.rays;
+    // The volume's columns, the screen's or not: the rays are laid out on
+    // them, and the light crosses them before the screen.
+    double uVolLo, uVolHi;
+    this->ColumnSpan(base, uVolLo, uVolHi);
+    const double uMid = this->MiddleColumn(uVolLo, uVolHi);
 
     for (int dir = -1; dir <= 1; dir += 2)
     {
       // Along depth: the lines are the depth rows k.
       if (pos || dir * light.direction.y >= std::abs(light.direction.x))
       {
-        this->DepthRays(rays, base, dir, iLo, iHi, pos ? 1.0 : VTK_SLIT_INF);
+        this->DepthRays(rays, uMid, dir, iLo, iHi, pos ? 1.0 : VTK_SLIT_INF);
         int kFirst = dir > 0 ? 0 : nT - 1;
         if (pos)
         {
@@ -1340,17 +1346,12 @@ private:
       if (pos || dir * light.direction.x > std::abs(light.direction.y))
       {
         const double tLo = view.tMin, tHi = view.tMin + (nT - 1) * dt;
-        // The volume's columns, the screen's or not (ColumnSpan): the rays
-        // are laid out on them, and the light crosses them before the screen.
-        double uVolLo, uVolHi;
-        this->ColumnSpan(base, uVolLo, uVolHi);
-        const double aRef = uVolLo <= uVolHi ? 0.5 * (uVolLo + uVolHi) : 0.5 * (w - 1) * du;
         rays.reachLo = -VTK_SLIT_INF; // (the lines span the volume's whole depth)
         rays.reachHi = VTK_SLIT_INF;
         if (!pos)
         {
           rays.Parallel(light.direction.y / light.direction.x, iLo * du, iHi * du, tLo, tHi,
-            dt * opt.lightRaySpacing, aRef);
+            dt * opt.lightRaySpacing, uMid);
         }
         else
         {
@@ -1380,18 +1381,20 @@ private:
           sLo = std::max(sLo, -1.0);
           sHi = std::min(sHi, 1.0);
           rays.Diverging(uL, tL, sLo, std::max(sLo, sHi), aFar, dt * opt.lightRaySpacing,
-            { aRef, tLo, 0.5 * (tLo + tHi) });
+            { uMid, tLo, 0.5 * (tLo + tHi) });
         }
         const int beyondSlit = dir > 0 ? static_cast<int>(std::floor(uL / du)) + 1
                                        : static_cast<int>(std::ceil(uL / du)) - 1;
         const int iFirst = pos ? (dir > 0 ? std::max(iLo, beyondSlit) : std::min(iHi, beyondSlit))
                                : (dir > 0 ? iLo : iHi);
-        // The volume beside the screen, between the light and the first column.
+        // The volume beside the screen, between the light and the first
+        // column: from the slit where it lies in the volume's span, else
+        // from the volume's side.
         const double volumeSide = dir > 0 ? uVolLo : uVolHi;
         const bool slitBeside = pos && iFirst != beyondSlit;
+        const bool slitInSpan = slitBeside && dir * uL >= dir * volumeSide;
         const bool beside = (!pos || slitBeside) &&
-          this->AbsorbBeside(rays, look, base, pos ? std::max(dir * uL, dir * volumeSide) * dir : volumeSide,
-            iFirst * du, dir, slitBeside && dir * uL >= dir * volumeSide);
+          this->AbsorbBeside(rays, look, base, slitInSpan ? uL : volumeSide, iFirst * du, dir, slitInSpan);
         if (pos && !beside)
         {
           this->AbsorbFromSlit(rays, look, base, uL, iFirst * du, du, dir, false);
