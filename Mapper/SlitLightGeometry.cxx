@@ -158,6 +158,7 @@ bool PlaneView(const ImageFrame& f, const double indexToWorld[16], const int dim
   view.depthStep = Linear(m, f.dop);
   view.du = f.du;
   view.dt = sampleDistance;
+  view.depthLength = f.depthLength;
 
   // Depth range of the volume's corners along the direction of projection.
   double tMin = VTK_DOUBLE_MAX, tMax = -VTK_DOUBLE_MAX;

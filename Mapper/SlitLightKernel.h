@@ -340,8 +340,12 @@ struct View
   // Opaque geometry: view rays stop at t = stopDepth[j * width + i] *
   // depthLength (a depth buffer, 0 at the near plane, 1 at the far one).
   const float* stopDepth = nullptr;
-  double depthLength = 0.0;
-  double clipNear = 0.0, clipFar = 0.0; // the camera's clipping range (perspective)
+  // Parallel views: the far plane's t (the near plane's is 0: the frame's
+  // corner lies on it). Samples outside [0, depthLength] are clipped, as
+  // VTK's ray casters clip their rays to the camera's clipping range.
+  double depthLength = VTK_SLIT_INF;
+  // The camera's clipping range (perspective: eye depths of the samples kept).
+  double clipNear = 0.0, clipFar = VTK_SLIT_INF;
   // Oblique planes sampled in place (not resliced): every step has a z
   // component. Composite only, with a light for which one pass is exact.
   bool tilted = false;
@@ -921,7 +925,7 @@ private:
   void ColumnRange(const glm::dvec3& base, int i, int nT, const ColumnBox& box, int& first, int& last) const
   {
     const glm::dvec3 p = base + static_cast<double>(i) * view.colStep;
-    double lo = view.tMin, hi = view.tMax;
+    double lo = std::max(view.tMin, 0.0), hi = std::min(view.tMax, view.depthLength); // (the clipping range)
     for (int a = 0; a < box.axes; ++a)
     {
       if (box.perDir[a] == 0.0)
@@ -1305,6 +1309,26 @@ private:
     double uVolLo, uVolHi;
     this->ColumnSpan(base, uVolLo, uVolHi);
     const double uMid = this->MiddleColumn(uVolLo, uVolHi);
+    if (pos)
+    {
+      // A line of samples exactly through the slit is in no depth sweep
+      // (each starts at the first line beyond it), and its samples beside
+      // the slit belong to the column sweeps: a sample exactly at the slit
+      // is in none. Nothing lies between it and the light.
+      const double kSlit = (tL - view.tMin) / dt;
+      const double iSlit = std::floor(uL / du);
+      if (std::floor(kSlit) == kSlit && kSlit >= 0.0 && kSlit < nT && iSlit >= iLo - 1.0 && iSlit <= iHi + 1.0)
+      {
+        const int k = static_cast<int>(kSlit);
+        for (int i = std::max(iLo, static_cast<int>(iSlit) - 1); i <= std::min(iHi, static_cast<int>(iSlit) + 1); ++i)
+        {
+          if (depthWise(i, k) && needed(i, k))
+          {
+            s.field[static_cast<size_t>(k) * w + i] = 1.0f;
+          }
+        }
+      }
+    }
 
     for (int dir = -1; dir <= 1; dir += 2)
     {

@@ -129,7 +129,9 @@ inline bool Renderer::FanSetUp(int j, Fan& fan, Scratch& s) const
   {
     const double sl = f.slope0 + i * f.slopeStep;
     const glm::dvec3 dir = fan.tIdx + sl * fan.rIdx;
-    double lo = f.tMin, hi = f.tMax;
+    // (the clipping range: eye depth = t (T . dop) along the row's plane)
+    const double perDepth = 1.0 / glm::dot(f.T, P.dopW);
+    double lo = std::max(f.tMin, view.clipNear * perDepth), hi = std::min(f.tMax, view.clipFar * perDepth);
     for (int a = 0; a < 3; ++a)
     {
       const double minIdx = -detail::LoneHalf(vol->dims[a]);

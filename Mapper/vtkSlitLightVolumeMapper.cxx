@@ -1213,6 +1213,7 @@ bool vtkSlitLightVolumeMapper::PerSubVolumeInitialization(FrameState& f)
   kernel.view.persp = persp;
   kernel.view.persp.enabled = f.perspective;
   kernel.view.tilted = f.tilted;
+  f.cam->GetClippingRange(kernel.view.clipNear, kernel.view.clipFar);
   this->SetUpDepth(f);
   kernel.refl.diffuse = static_cast<float>(f.property->GetDiffuse(f.tfComponent));
   kernel.refl.specular = static_cast<float>(f.property->GetSpecular(f.tfComponent));

@@ -92,11 +92,15 @@ class Scene:
         self.ren.AddVolume(self.vol)
         self.mapper.SetTerminationThreshold(0.0)
         self.mapper.SetSampleDistance(1.0)
+        b = image.GetBounds()
         if centre is None:
-            b = image.GetBounds()
             centre = ((b[0] + b[1]) / 2, (b[2] + b[3]) / 2, (b[4] + b[5]) / 2)
         self.centre = centre
-        self.cam = pixel_camera(self.ren, width, height, centre)
+        # (far enough back that no volume reaches the camera: it clips at the near plane)
+        self.cam = pixel_camera(self.ren, width, height, centre,
+                                max(1000.0, 2.0 * max(b[1] - b[0], b[3] - b[2], b[5] - b[4])))
+        # The clipping range around the volume (the mapper clips to it, as VTK's ray casters do).
+        self.ren.ResetCameraClippingRange(image.GetBounds())
         self.width, self.height = width, height
         if mapper_setup:
             mapper_setup(self.mapper)

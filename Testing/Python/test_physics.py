@@ -127,6 +127,34 @@ def test_directional_shadow_lands_where_the_geometry_puts_it():
     assert found[1] == pytest.approx(x1, abs=0.6)
 
 
+@pytest.mark.parametrize("perspective", [False, True], ids=["parallel", "perspective"])
+def test_what_the_clipping_range_hides_still_casts_its_shadow(perspective):
+    # VTK's ray casters start each view ray at the near plane and stop it at
+    # the far one; the light is not the view's: the block before the near
+    # plane still shadows the plate. (The clipping range was ignored.)
+    def render(near, far, block=True):
+        s = shadow_scene()
+        if not block:
+            s.vol.GetMapper().GetInput().GetPointData().GetScalars().Fill(0.0)
+            s.vol.GetMapper().GetInput().Modified()
+        if perspective:
+            s.cam.ParallelProjectionOff()
+            s.cam.SetViewAngle(math.degrees(2 * math.atan(3.2 / s.cam.GetDistance())))
+        directional(s.ren, (math.sin(math.radians(30)), math.cos(math.radians(30)), 0.0))
+        d = s.cam.GetDistance() - 24.0  # the camera's distance to y = 0
+        s.cam.SetClippingRange(d + near, d + far)
+        return s.render()
+
+    whole = render(1.0, 100.0)
+    hidden = render(20.0, 100.0)  # the near plane at y = 20: the block is not seen
+    # (the shadow on the plate: x in [19.5 + 28 tan 30, 28.5 + 30 tan 30] = [35.7, 45.8])
+    assert (whole[3, 37:44, 0] < 0.01).all() and whole[3, 10, 0] == pytest.approx(0.5, abs=0.02)
+    np.testing.assert_allclose(hidden[..., 0], whole[..., 0], atol=1e-5)
+    block_only = render(1.0, 30.0)  # the far plane at y = 30: the plate is not seen
+    cols = np.flatnonzero(block_only[3, :, 3] > 0.5)
+    assert 19 <= cols.min() and cols.max() <= 28  # (pixel i's centre at x = i + 0.5)
+
+
 def test_positional_shadow_is_magnified_as_predicted():
     s = shadow_scene()
     light = (0.0, -30.0, 3.0)

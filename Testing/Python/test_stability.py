@@ -511,8 +511,8 @@ def rod_render(dims, preset, view, light):
         s.cam.OrthogonalizeViewUp()
     elif view == "perspective":
         s.cam.ParallelProjectionOff()
-        s.cam.SetViewAngle(math.degrees(2 * math.atan(4.0 / 1000.0)))
-    s.cam.SetClippingRange(1.0, 1e4)
+        s.cam.SetViewAngle(math.degrees(2 * math.atan(4.0 / s.cam.GetDistance())))
+    s.cam.SetClippingRange(1.0, 2e4)
     if light == "positional":
         positional(s.ren, (s.centre[0] + 3.0, s.centre[1] - 20.0, s.centre[2] + 2.0))
     errors = Errors(m)

@@ -108,11 +108,12 @@ def volume(kind, image, p, sample_distance=None, **mapper_settings):
     return v
 
 
-def render(build, camera=None, lights=None, window_for_ours=False, kinds=("fp", "gpu", "ours")):
+def render(build, camera=None, lights=None, window_for_ours=False, kinds=("fp", "gpu", "ours"), clipping=None):
     """{kind: (SIZE, SIZE, 3) uint8}. build(kind) -> (volumes, actors) for a fresh scene;
     camera(ren, volumes) sets the camera (default: bench/fidelity.py's parallel view of the
     first volume); lights(ren) adds lights (default: VTK's automatic headlight). Ours is
-    RenderToImage's image unless window_for_ours (several volumes, geometry)."""
+    RenderToImage's image unless window_for_ours (several volumes, geometry); clipping(cam)
+    sets the camera's clipping range after the renderer's reset."""
     ren, win = window()
     out = {}
     for kind in kinds:
@@ -130,6 +131,8 @@ def render(build, camera=None, lights=None, window_for_ours=False, kinds=("fp", 
         for v in vols:
             ren.AddVolume(v)
         ren.ResetCameraClippingRange()
+        if clipping:
+            clipping(ren.GetActiveCamera())
         if kind == "ours" and not window_for_ours:
             assert len(vols) == 1 and not actors
             img = vols[0].GetMapper().RenderToImage(ren, vols[0])
@@ -595,6 +598,39 @@ def test_interpolation_type(nearest, azimuth, elevation, step):
         return [volume(kind, fp_image if kind == "fp" else image, p, sample_distance=step)], []
 
     check(render(build, camera=lambda ren, v: scenes.look_at_volume(ren, image, azimuth, elevation)))
+
+
+CLIPPED = ("the cut face at the near plane: RMS {} vs the GPU's {}, brightness {} x FP (GPU {}); "
+           "unclipped ours was 2.8x FP's brightness. The first sample's phase at the plane (entry phase)?")
+
+
+@pytest.mark.parametrize("perspective", [
+    pytest.param(False, marks=pytest.mark.xfail(strict=True, raises=AssertionError,
+                                                reason=CLIPPED.format(20.6, 17.9, 1.18, 1.12))),
+    pytest.param(True, marks=pytest.mark.xfail(strict=True, raises=AssertionError,
+                                               reason=CLIPPED.format(24.7, 17.8, 1.28, 1.11)))],
+    ids=["parallel", "perspective"])
+def test_the_camera_clipping_range_cuts_the_volume(perspective):
+    # TestGPURayCastCameraInside*, TestGPURayCastClipping's camera: VTK's ray casters start each
+    # ray at the near plane and stop it at the far one. The near plane 3 units before the
+    # volume's centre, the far one 9 behind: a slab of the balls (ours drew them whole).
+    image = blobs()
+
+    def camera(ren, vols):
+        cam = scenes.look_at_volume(ren, image, 30.0, 10.0)
+        if perspective:
+            cam.ParallelProjectionOff()
+            cam.SetViewAngle(20.0)
+
+    def clipping(cam):
+        d = cam.GetDistance()
+        cam.SetClippingRange(d - 3.0, d + 9.0)
+
+    p = prop(shade=True)
+    imgs = render(lambda kind: ([volume(kind, image, p)], []), camera, clipping=clipping)
+    whole = render(lambda kind: ([volume(kind, image, p)], []), camera, kinds=("ours",))["ours"]
+    check(imgs)
+    assert np.abs(imgs["ours"].astype(int) - whole.astype(int)).mean() > 5  # (the cut shows)
 
 
 def test_many_point_colour_function_on_labels():

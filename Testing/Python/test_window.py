@@ -134,6 +134,7 @@ def test_opaque_plane_through_the_volume_is_intermixed(azimuth, parallel, blend)
         s.cam.SetViewAngle(60.0)
         s.cam.SetPosition(s.centre[0], s.centre[1] - 50.0, s.centre[2])
     s.cam.Azimuth(azimuth)
+    s.ren.ResetCameraClippingRange(s.vol.GetBounds())
     s.win.SetMultiSamples(0)  # polygon edges cover whole pixels or none
     # x from -4 to 12, z from 4 to 20 (edges off the pixel centres, which
     # lie on whole numbers): covers part of the cube.
