@@ -333,6 +333,7 @@ void SetUpPerspective(vtkCamera* cam, double aspect, const double indexToWorld[1
     }
   }
   P.positional = light && light->GetPositional();
+  P.fromEye = !light || light->LightTypeIsHeadlight();
   if (!light)
   {
     P.travel = P.dopW;

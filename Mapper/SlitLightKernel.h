@@ -336,6 +336,7 @@ struct View
     // The slit light, world: through `point` along the view-up, or travelling along `travel`.
     bool positional = false;
     glm::dvec3 point{ 0.0 }, travel{ 0.0, 1.0, 0.0 };
+    bool fromEye = true; // a headlight: its rays start at the eye
   } persp;
   // Opaque geometry: view rays stop at t = stopDepth[j * width + i] *
   // depthLength (a depth buffer, 0 at the near plane, 1 at the far one).
@@ -1447,6 +1448,9 @@ public:
     glm::dvec3 T{ 0.0 }, N{ 0.0 };
     double slope0 = 0.0, slopeStep = 0.0;
     double tMin = 0.0, tMax = 0.0;
+    // The volume's nearest depth in the plane, behind the eye when the eye
+    // is inside the volume's depth range (the samples start at tMin > 0).
+    double tBack = 0.0;
     Light light;
   };
 
@@ -1458,6 +1462,7 @@ public:
   /// (the light ahead of the samples, within 45 degrees, as SinglePass).
   bool PerspectiveSinglePass() const;
   bool FanSinglePass(const FanPlane& f) const;
+  bool FanLitFromBehindTheEye(const FanPlane& f) const;
 
 private:
   /// Perspective row j's plane with its samples (columns [iLo, iHi] have some).
@@ -1492,6 +1497,7 @@ private:
     bool single = true;
     double uLo = 0.0, uHi = 0.0, spacing = 1.0;
     int nU = 0;
+    int back = 0; // the grid's depth rows behind the fan's first (tBack)
   };
   FanLight FanLightSetUp(const Fan& fan, Scratch& s) const;
   float FanGridLight(const FanLight& fl, const Scratch& s, int k, double u) const;

@@ -33,6 +33,7 @@ inline Renderer::FanPlane Renderer::FanPlaneOf(int j) const
     f.tMin = std::min(f.tMin, t);
     f.tMax = std::max(f.tMax, t);
   }
+  f.tBack = f.tMin;
   f.tMin = std::max(f.tMin, 1e-6 * std::max(std::abs(f.tMax), 1.0));
   f.light = light;
   if (P.positional)
@@ -81,6 +82,10 @@ inline bool Renderer::FanSinglePass(const FanPlane& f) const
   {
     return true;
   }
+  if (this->FanLitFromBehindTheEye(f))
+  {
+    return false; // (the grid's sweep crosses the volume behind the eye)
+  }
   if (!f.light.positional)
   {
     return f.light.direction.y >= std::abs(f.light.direction.x);
@@ -96,6 +101,19 @@ inline bool Renderer::FanSinglePass(const FanPlane& f) const
     }
   }
   return ahead > 0.0 && ahead >= side;
+}
+
+/// True when light reaches the row's samples through the volume behind the
+/// eye (the camera inside its depth range): a light behind the first
+/// samples, or a directional one travelling forward that is not a headlight
+/// (whose rays start at the eye).
+inline bool Renderer::FanLitFromBehindTheEye(const FanPlane& f) const
+{
+  if (!(f.tBack < f.tMin))
+  {
+    return false;
+  }
+  return f.light.positional ? f.light.position.y < f.tMin : f.light.direction.y > 0.0 && !view.persp.fromEye;
 }
 
 /// The samples of perspective row j: for every column, the depth samples
@@ -221,7 +239,10 @@ inline Renderer::FanLight Renderer::FanLightSetUp(const Fan& fan, Scratch& s) co
     grid.view.persp.enabled = false;
     grid.view.width = fl.nU;
     grid.view.du = fl.spacing;
-    grid.view.tMin = f.tMin;
+    // (from the volume's nearest depth where what lies behind the eye shadows too)
+    const double behind = this->FanLitFromBehindTheEye(f) ? std::min((f.tMin - f.tBack) / view.dt, 1e7) : 0.0;
+    fl.back = behind > 0.0 ? static_cast<int>(std::ceil(behind)) : 0;
+    grid.view.tMin = f.tMin - fl.back * view.dt;
     grid.view.tMax = f.tMin + (fan.nT - 1) * view.dt;
     grid.view.colStep = fl.spacing * fan.rIdx;
     grid.view.depthStep = fan.tIdx;
@@ -232,8 +253,8 @@ inline Renderer::FanLight Renderer::FanLightSetUp(const Fan& fan, Scratch& s) co
     tilted.free = true;
     detail::SliceLookup<Sampling::Free> look;
     look.SetUp(tilted);
-    s.field.assign(static_cast<size_t>(fan.nT) * fl.nU, 1.0f);
-    grid.SweepLight(look, fan.eye + fl.uLo * fan.rIdx, fan.nT, 0, fl.nU - 1, s);
+    s.field.assign(static_cast<size_t>(fan.nT + fl.back) * fl.nU, 1.0f);
+    grid.SweepLight(look, fan.eye + fl.uLo * fan.rIdx, fan.nT + fl.back, 0, fl.nU - 1, s);
   }
   else if (f.light.positional)
   {
@@ -265,7 +286,7 @@ inline float Renderer::FanGridLight(const FanLight& fl, const Scratch& s, int k,
   const int c0 = std::min(static_cast<int>(c), std::max(nU - 2, 0));
   const int c1 = std::min(c0 + 1, nU - 1);
   const float fr = static_cast<float>(c - c0);
-  const float* row = &s.field[static_cast<size_t>(k) * nU];
+  const float* row = &s.field[static_cast<size_t>(k + fl.back) * nU];
   return row[c0] + (row[c1] - row[c0]) * fr;
 }
 

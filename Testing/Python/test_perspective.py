@@ -146,6 +146,45 @@ def test_a_side_light_casts_its_shadow_where_the_geometry_puts_it_in_perspective
         assert f == pytest.approx(x, abs=0.75)
 
 
+@pytest.mark.parametrize("light", ["positional", "directional"])
+def test_what_lies_behind_the_eye_casts_its_shadow(light):
+    # The camera inside the volume (y = 10), an opaque block behind it (x 24..40,
+    # y 4..6) and a plate before it (y 50..51), lit from behind the block. The
+    # rows' samples start in front of the eye, but the light crosses the
+    # whole volume: the block's shadow falls on the plate where the geometry
+    # puts it. (It cast none: the light's grid started at the eye.)
+    from test_physics import directional, positional
+
+    def render(block):
+        a = np.zeros((8, 64, 64), np.float32)
+        a[:, 50:52, :] = 1.0
+        if block:
+            a[:, 4:7, 24:41] = 1.0
+        ren, win = scenes.make_renderer(64, 8)
+        vol, m = slhelpers.volume_actor(volume_from_array(a), step_property(threshold=0.5, opacity=1.0))
+        ren.AddVolume(vol)
+        _keep.append((ren, win, vol, m))
+        perspective_camera(ren, (32.0, 50.0, 3.5), (32.0, 10.0, 3.5), 2 * math.degrees(math.atan(4.0 / 40.0)))
+        ren.GetActiveCamera().SetClippingRange(0.1, 100.0)
+        if light == "positional":
+            positional(ren, (32.0, -200.0, 3.5))
+        else:
+            directional(ren, (0.0, 1.0, 0.0))
+        return ren, scenes.image_to_numpy(m.RenderToImage(ren, vol))[4, :, 0]
+
+    ren, row = render(True)
+    _, lit = render(False)
+    inside = slice(1, 63)  # (pixel 63's centre lies beyond the plate's last voxel, x = 63)
+    assert (lit[inside] > 0.45).all()
+    # The block's edges (x = 23.5 and 40.5, y 3.5..6.5) seen from the light on the plate (y = 49.5).
+    scale = 1.0 if light == "directional" else 249.5 / 206.5
+    x0, _ = projected(ren, (32.0 - 8.5 * scale, 49.5, 3.5), 64, 8)
+    x1, _ = projected(ren, (32.0 + 8.5 * scale, 49.5, 3.5), 64, 8)
+    i = np.arange(64) + 0.5
+    assert (row[(i > x0 + 1.5) & (i < x1 - 1.5)] < 0.02).all()
+    assert (row[inside][((i < x0 - 1.5) | (i > x1 + 1.5))[inside]] > 0.45).all()
+
+
 @pytest.mark.skipif(not os.environ.get("DISPLAY"), reason="needs an X display (run under xvfb-run)")
 @pytest.mark.parametrize(
     "parallel, azimuth, elevation, roll, blend, distance",
