@@ -146,12 +146,17 @@ struct vtkSlitLightVolumeMapper::Internals
   std::array<double, 10> tablesKey{}; // what the tables were built from
   vtkVolumeProperty* tablesProperty = nullptr;
   slitlight::FrameTables frameTables;
-  unsigned long tablesGeneration = 0;  // counts the rebuilds of tables
+  unsigned long tablesGeneration = 0; // counts the rebuilds of tables
+  // Counts the rebuilds of tables that change which densities are empty
+  // (Tables::empty, or the window and size that index it): a rebuild for a
+  // new step alone, as a turn of the view brings by rounding, keeps the
+  // empty-space maps.
+  unsigned long emptyGeneration = 0;
   // Empty-space skipping, per 2x2 block: the distance to a non-empty one
   // under the tables, and its least over slabs of slices; kept while the
-  // volume and tables stand.
+  // volume and the tables' empty densities stand.
   std::vector<unsigned char> emptyRadius, slabRadius, nearRadius;
-  std::array<unsigned long, 3> skipKey{}; // the volume, its generation, the tables' generation
+  std::array<unsigned long, 3> skipKey{}; // the volume, its generation, emptyGeneration
   std::vector<unsigned char> runAhead;    // RunAhead for the last view's direction
   std::array<unsigned long, 5> runKey{};  // skipKey, the axis and the direction + 1
   vtkNew<vtkFloatArray> rgba;          // the output image's pixels
@@ -1370,11 +1375,18 @@ void vtkSlitLightVolumeMapper::UpdateTables(FrameState& f)
     static_cast<double>(f.dependent) };
   if (tablesKey != impl.tablesKey || impl.tablesProperty != f.property)
   {
+    const std::vector<unsigned char> wasEmpty = impl.tables.empty;
+    const bool sameIndex = impl.tablesGeneration > 0 && tablesKey[2] == impl.tablesKey[2] &&
+      tablesKey[3] == impl.tablesKey[3] && tablesKey[6] == impl.tablesKey[6];
     slitlight::BuildTables(f.property, f.tfComponent, f.weight, this->ScatteringFunction, f.window[0],
       f.window[1], this->LookupTableSize, f.step, this->Shadows != 0, f.shade, f.dependent != 0, f.dataToWorld, impl.tables);
     impl.tablesKey = tablesKey;
     impl.tablesProperty = f.property;
     ++impl.tablesGeneration;
+    if (!sameIndex || impl.tables.empty != wasEmpty)
+    {
+      ++impl.emptyGeneration;
+    }
   }
 }
 
@@ -1632,7 +1644,7 @@ void vtkSlitLightVolumeMapper::UpdateEmptySpace(slitlight::Prepared& volume)
 {
   Internals& impl = *this->Impl;
   const std::array<unsigned long, 3> key = { static_cast<unsigned long>(reinterpret_cast<uintptr_t>(&volume)),
-    volume.generation, impl.tablesGeneration };
+    volume.generation, impl.emptyGeneration };
   if (key == impl.skipKey)
   {
     return;
