@@ -143,8 +143,8 @@ def build_parser():
     render.add_argument("--elevation", type=_finite, default=0.0, metavar="DEG",
                         help="tilt the view out of the slice planes; the volume is resliced (default 0)")
     render.add_argument("--up-z-sign", type=_sign, default=1, metavar="{+1,-1}",
-                        help="view-up along +z or -z (default +1; CThead has the top of its skull "
-                        "at z = 0, so -1 shows it upright)")
+                        help="view-up along +z or -z (default +1; CThead and headsq have the top of "
+                        "the skull at z = 0, so -1 shows them upright)")
     light = render.add_mutually_exclusive_group()
     light.add_argument("--light-position", nargs=3, type=_finite, metavar=("X", "Y", "Z"),
                        help="a positional light (a slit through this world point)")
