@@ -1296,9 +1296,14 @@ private:
     const double du = view.du, dt = view.dt;
     const bool pos = light.positional;
     const double uL = light.position.x, tL = light.position.y;
-    // Which wedge a sample belongs to: depth-wise when |du| <= |dt| from the slit.
+    // Which wedge a sample belongs to: depth-wise when |du| <= |dt| from the
+    // slit. A sample on a diagonal is depth-wise whatever the rounding of the
+    // slit's position (a light and its mirror image, their slits placed from
+    // the frame's corner with opposite rounding, split it otherwise: the two
+    // sweeps' rays differ by up to a ray spacing there).
     auto depthWise = [&](int i, int k) {
-      return std::abs(i * du - uL) <= std::abs(view.tMin + k * dt - tL);
+      const double across = std::abs(i * du - uL), along = std::abs(view.tMin + k * dt - tL);
+      return across <= along + 1e-9 * std::max(std::max(across, along), du);
     };
     auto needed = [&](int i, int k) {
       return !sparse ||

@@ -231,19 +231,35 @@ def _two_balls_and_a_blocker(n=24):
     return np.maximum.reduce([ball(c - 5, c - 3, 4.0), ball(c + 5, c - 3, 4.0), ball(c, c + 4, 5.0)])
 
 
-@pytest.mark.parametrize("perspective", [False, True], ids=["parallel", "perspective"])
-@pytest.mark.parametrize("light", [("directional", 30.0), ("directional", 45.1), ("directional", 60.0),
-                                   ("directional", 89.0), ("positional", (40.0, 0.0)),
-                                   ("positional", (30.0, -30.0)), ("positional", (60.0, 10.0))])
-def test_a_light_and_its_mirror_image_give_mirror_images(light, perspective):
+ODD_PERSPECTIVE = pytest.mark.xfail(strict=True, reason=(
+    "odd image widths in perspective, positional lights: off-centre rows differ from their mirror "
+    "by up to 0.058 (31 wide, light (30, -30)); the cause is not found (not the wedges' diagonal ties)"))
+
+
+def _mirror_cases():
+    lights = [("directional", 30.0), ("directional", 45.1), ("directional", 60.0), ("directional", 89.0),
+              ("positional", (40.0, 0.0)), ("positional", (30.0, -30.0)), ("positional", (60.0, 10.0))]
+    for perspective in (False, True):
+        for size in ((32, 24), (33, 25)):
+            for light in lights:
+                marks = [ODD_PERSPECTIVE] if perspective and size[0] % 2 and light[0] == "positional" else []
+                yield pytest.param(light, perspective, size, marks=marks,
+                                   id=f"{'perspective' if perspective else 'parallel'}-{size[0]}x{size[1]}-{light}")
+
+
+@pytest.mark.parametrize("light, perspective, size", _mirror_cases())
+def test_a_light_and_its_mirror_image_give_mirror_images(light, perspective, size):
     # Past 45 degrees the light is swept across the columns, from one end of the plane or the
     # other: its rays were anchored on the sweep's first column (and the perspective grid
     # started at the row's first column), so a light and its mirror differed by up to 0.25
-    # (parallel) and 0.065 (perspective) on this scene.
-    a = _two_balls_and_a_blocker()
+    # (parallel) and 0.065 (perspective) on this scene. An odd width and volume (33 columns,
+    # 25 voxels) put samples exactly on the wedges' diagonals through a slit on the voxel
+    # grid: the slit's rounding split them between the sweeps (0.035 before depthWise's tolerance).
+    width, n = size
+    a = _two_balls_and_a_blocker(n)
     images = []
     for side in (1.0, -1.0):
-        s = Scene(volume_from_array(a), step_property(threshold=0.3, opacity=0.5, shade=True), 32, 32)
+        s = Scene(volume_from_array(a), step_property(threshold=0.3, opacity=0.5, shade=True), width, 32)
         s.mapper.SetDensityWindow(0.0, 1.0)
         if perspective:
             s.cam.ParallelProjectionOff()
