@@ -220,8 +220,11 @@ inline Renderer::FanLight Renderer::FanLightSetUp(const Fan& fan, Scratch& s) co
   if (!fl.single)
   {
     // The grid on whole multiples of its spacing from the centre ray, so
-    // that a mirror of the row about it, or a narrower view, keeps it.
-    const double first = std::floor(fl.uLo / fl.spacing), last = std::ceil(fl.uHi / fl.spacing);
+    // that a mirror of the row about it, or a narrower view, keeps it. (An
+    // odd width's outer rays end on those multiples: rounded, a hair beyond
+    // one gave one side an extra column, the column sweeps' rays there
+    // another spacing, and a light's mirror image another shadow.)
+    const double first = std::floor(fl.uLo / fl.spacing + 1e-9), last = std::ceil(fl.uHi / fl.spacing - 1e-9);
     if (last - first < 1e8)
     {
       fl.uLo = first * fl.spacing;

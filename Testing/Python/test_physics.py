@@ -231,19 +231,13 @@ def _two_balls_and_a_blocker(n=24):
     return np.maximum.reduce([ball(c - 5, c - 3, 4.0), ball(c + 5, c - 3, 4.0), ball(c, c + 4, 5.0)])
 
 
-ODD_PERSPECTIVE = pytest.mark.xfail(strict=True, reason=(
-    "odd image widths in perspective, positional lights: off-centre rows differ from their mirror "
-    "by up to 0.058 (31 wide, light (30, -30)); the cause is not found (not the wedges' diagonal ties)"))
-
-
 def _mirror_cases():
     lights = [("directional", 30.0), ("directional", 45.1), ("directional", 60.0), ("directional", 89.0),
               ("positional", (40.0, 0.0)), ("positional", (30.0, -30.0)), ("positional", (60.0, 10.0))]
     for perspective in (False, True):
         for size in ((32, 24), (33, 25)):
             for light in lights:
-                marks = [ODD_PERSPECTIVE] if perspective and size[0] % 2 and light[0] == "positional" else []
-                yield pytest.param(light, perspective, size, marks=marks,
+                yield pytest.param(light, perspective, size,
                                    id=f"{'perspective' if perspective else 'parallel'}-{size[0]}x{size[1]}-{light}")
 
 
@@ -254,7 +248,9 @@ def test_a_light_and_its_mirror_image_give_mirror_images(light, perspective, siz
     # started at the row's first column), so a light and its mirror differed by up to 0.25
     # (parallel) and 0.065 (perspective) on this scene. An odd width and volume (33 columns,
     # 25 voxels) put samples exactly on the wedges' diagonals through a slit on the voxel
-    # grid: the slit's rounding split them between the sweeps (0.035 before depthWise's tolerance).
+    # grid: the slit's rounding split them between the sweeps (0.035 before depthWise's
+    # tolerance); in perspective an odd width's outer rays end on the light grid's multiples,
+    # and rounding gave one side an extra column (0.058 before FanLightSetUp's tolerance).
     width, n = size
     a = _two_balls_and_a_blocker(n)
     images = []
