@@ -143,12 +143,12 @@ inline bool Renderer::FanSetUp(int j, Fan& fan, Scratch& s) const
   int& iHi = fan.iHi;
   iLo = w;
   iHi = -1;
+  // The clipping range: eye depth = t (T . dop) along the row's plane.
+  const double perDepth = 1.0 / glm::dot(f.T, P.dopW);
   for (int i = 0; i < w; ++i)
   {
     const double sl = f.slope0 + i * f.slopeStep;
     const glm::dvec3 dir = fan.tIdx + sl * fan.rIdx;
-    // (the clipping range: eye depth = t (T . dop) along the row's plane)
-    const double perDepth = 1.0 / glm::dot(f.T, P.dopW);
     double lo = std::max(f.tMin, view.clipNear * perDepth), hi = std::min(f.tMax, view.clipFar * perDepth);
     for (int a = 0; a < 3; ++a)
     {

@@ -100,7 +100,7 @@ class Scene:
         self.cam = pixel_camera(self.ren, width, height, centre,
                                 max(1000.0, 2.0 * max(b[1] - b[0], b[3] - b[2], b[5] - b[4])))
         # The clipping range around the volume (the mapper clips to it, as VTK's ray casters do).
-        self.ren.ResetCameraClippingRange(image.GetBounds())
+        self.ren.ResetCameraClippingRange(b)
         self.width, self.height = width, height
         if mapper_setup:
             mapper_setup(self.mapper)

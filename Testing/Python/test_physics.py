@@ -132,11 +132,8 @@ def test_what_the_clipping_range_hides_still_casts_its_shadow(perspective):
     # VTK's ray casters start each view ray at the near plane and stop it at
     # the far one; the light is not the view's: the block before the near
     # plane still shadows the plate. (The clipping range was ignored.)
-    def render(near, far, block=True):
+    def render(near, far):
         s = shadow_scene()
-        if not block:
-            s.vol.GetMapper().GetInput().GetPointData().GetScalars().Fill(0.0)
-            s.vol.GetMapper().GetInput().Modified()
         if perspective:
             s.cam.ParallelProjectionOff()
             s.cam.SetViewAngle(math.degrees(2 * math.atan(3.2 / s.cam.GetDistance())))
